@@ -9,6 +9,10 @@ radians, twists ``(v_x, v_y, omega)``, arrays batch-first.
 
 from importlib.metadata import PackageNotFoundError, version
 
+from ._batch import GaitBatch as GaitBatch
+from ._batch import NetMotions as NetMotions
+from ._batch import amplitude_sweep as amplitude_sweep
+from ._batch import net_motions as net_motions
 from ._config import gait_from_dict as gait_from_dict
 from ._config import load_gait as load_gait
 from ._config import load_swimmer as load_swimmer
