@@ -67,7 +67,7 @@ def test_json_full_precision_round_trips(capsys):
     assert code == 0
     assert out.count("\n") == 1  # one object, one line
     result = json.loads(out)["results"]
-    net = purcell.net_motion(purcell.SPERM, purcell.gait_preset(3, math.radians(50)))
+    net = purcell.net_motion(purcell.SPERM, purcell.gait_preset(3, math.radians(50)), backend="numpy")
     assert (result["x"], result["y"], result["theta"]) == (net.x, net.y, net.theta)
     assert result["error_estimate"] == net.error_estimate
     assert repr(net.x) in out and repr(net.theta) in out

@@ -51,7 +51,7 @@ def test_a_scaled_path_keeps_the_angle_bound():
 )
 def test_an_angle_is_degrees_or_carries_rad(capsys, argv, phi0_rad):
     result = run_json(capsys, "simulate", *argv)
-    expected = pc.net_motion(pc.PAPER, pc.gait_preset(1, phi0_rad))
+    expected = pc.net_motion(pc.PAPER, pc.gait_preset(1, phi0_rad), backend="numpy")
     assert result["x"] == expected.x
 
 

@@ -28,7 +28,7 @@ import numpy as np
 from . import _budget
 from . import _chebyshev as cheb
 from ._errors import AccuracyWarning, GaitError, ModelError
-from ._hydrodynamics import _assemble
+from ._hydrodynamics import _assemble, _bodies
 from ._pieces import MAX_ANGLE, Edge, FourierArc
 from ._swimmer import Swimmer
 from ._validate import finite_array, positive
@@ -144,7 +144,7 @@ class GaitBatch:
     @classmethod
     def scaled(cls, path: object, amplitudes: object) -> GaitBatch:
         """``path`` scaled about the origin by each of ``amplitudes`` (``ShapePath.scaled`` of each)."""
-        one = cls.from_paths([path])
+        one = path_table(path) or cls.from_paths([path])
         a = finite_array("amplitudes", amplitudes, (), GaitError).ravel()
         if a.size == 0:
             raise GaitError("amplitudes must hold at least one value")
@@ -326,13 +326,15 @@ def _velocities(swimmer: Swimmer, batch: GaitBatch, rows: np.ndarray, s: np.ndar
 
 
 def _piece_ends(xi: np.ndarray, n: int) -> np.ndarray:
-    """Each piece's own motion ``(p, 3)`` from its body velocities at the ``n + 1`` nodes."""
+    """Each piece's own motion ``(p, 3)`` from its body velocities at the ``n + 1`` nodes (as the
+    compiled kernel's ``level_net``)."""
     Q = cheb.antiderivative_matrix(n)
-    theta = xi[..., 2] @ Q.T
+    # einsum's own loops, not BLAS: each piece's sums then do not depend on the other rows of the batch
+    theta = np.einsum("pj,ij->pi", xi[..., 2], Q)
     c, s = np.cos(theta), np.sin(theta)
     w = Q[-1]
-    x = (c * xi[..., 0] - s * xi[..., 1]) @ w
-    y = (s * xi[..., 0] + c * xi[..., 1]) @ w
+    x = np.einsum("pj,j->p", c * xi[..., 0] - s * xi[..., 1], w)
+    y = np.einsum("pj,j->p", s * xi[..., 0] + c * xi[..., 1], w)
     return np.stack([x, y, theta[:, -1]], axis=-1)
 
 
@@ -340,18 +342,19 @@ def _compose(ends: np.ndarray, counts: np.ndarray) -> np.ndarray:
     """Net motion of each gait ``(g, 3)``: its pieces' motions (consecutive rows, ``counts`` each) in order.
 
     The pieces are laid out in a ``(g, max count)`` grid padded with the identity, so that the running
-    heading and the turned translations are running sums along one axis (as ``_motion._chain``).
+    heading and the turned translations are running sums along one axis: the same sums, in the same
+    order, as ``_motion._chain`` makes for one gait (so both give the same bits).
     """
     g, width = counts.size, int(counts.max())
     grid = np.zeros((g, width, 3))
     col = np.arange(ends.shape[0]) - np.repeat(np.concatenate([[0], np.cumsum(counts)[:-1]]), counts)
     grid[np.repeat(np.arange(g), counts), col] = ends
-    heading = np.zeros((g, width))
-    np.cumsum(grid[:, :-1, 2], axis=1, out=heading[:, 1:])
-    c, s = np.cos(heading), np.sin(heading)
-    x = np.sum(c * grid[..., 0] - s * grid[..., 1], axis=1)
-    y = np.sum(s * grid[..., 0] + c * grid[..., 1], axis=1)
-    return np.stack([x, y, heading[:, -1] + grid[:, -1, 2]], axis=-1)
+    heading = np.zeros((g, width + 1))
+    np.cumsum(grid[..., 2], axis=1, out=heading[:, 1:])
+    c, s = np.cos(heading[:, :-1]), np.sin(heading[:, :-1])
+    x = np.cumsum(c * grid[..., 0] - s * grid[..., 1], axis=1)[:, -1]
+    y = np.cumsum(s * grid[..., 0] + c * grid[..., 1], axis=1)[:, -1]
+    return np.stack([x, y, heading[:, -1]], axis=-1)
 
 
 def _numpy_motions(swimmer: Swimmer, batch: GaitBatch, tol: float, fixed: int | None, levels: int) -> tuple:
@@ -453,11 +456,23 @@ def _levels(batch: GaitBatch) -> int:
     return n
 
 
+def path_table(path: object) -> GaitBatch | None:
+    """``path`` as a one-gait batch, kept on the path; ``None`` if it has pieces of another kind."""
+    table = getattr(path, "_table", None)
+    if table is None:
+        if not all(isinstance(p, (Edge, FourierArc)) for p in path.pieces):  # type: ignore[attr-defined]
+            return None
+        table = GaitBatch.from_paths([path])
+        object.__setattr__(path, "_table", table)
+    return table
+
+
 def _as_batch(gaits: object) -> GaitBatch:
     if isinstance(gaits, GaitBatch):
         return gaits
     if hasattr(gaits, "pieces"):  # one path
-        return GaitBatch.from_paths([gaits])
+        table = path_table(gaits)
+        return table if table is not None else GaitBatch.from_paths([gaits])
     return GaitBatch.from_paths(gaits)  # type: ignore[arg-type]
 
 
@@ -469,6 +484,59 @@ def _as_swimmer(swimmer: object) -> Swimmer:
     if not isinstance(swimmer, Swimmer):
         raise ModelError(f"swimmer must be a Swimmer or a preset name, got {swimmer!r}")
     return swimmer
+
+
+def integrate(
+    swimmer: Swimmer, batch: GaitBatch, tol: float, fixed: int | None, levels: int, backend: str | None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Motions, errors and nodes of ``batch`` by the chosen backend, doubling up to degree ``levels``.
+
+    Raises
+    ------
+    ModelError
+        If a net motion is not finite (the swimmer's numbers overflow, or its resistance is singular).
+    """
+    if backend_choice(backend) == "numba":
+        from . import _compiled
+
+        motion, error, used = _compiled.net_motions(swimmer, batch, tol, fixed, levels)
+    else:
+        motion, error, used = _numpy_motions(swimmer, batch, tol, fixed, levels)
+    if not np.all(np.isfinite(motion)):
+        bad = int(np.flatnonzero(~np.all(np.isfinite(motion), axis=1))[0])
+        raise ModelError(
+            f"the net motion of {swimmer.name!r} along gait {bad} of the batch is not finite: the "
+            "swimmer's numbers overflow double precision (or its resistance is singular)"
+        )
+    return motion, error, used
+
+
+def _checked(swimmer: Swimmer, batch: GaitBatch, tol: float, nodes: int | None, backend: str | None):
+    if nodes is not None:
+        if isinstance(nodes, bool) or nodes not in [2**k for k in range(1, 11)]:
+            raise GaitError(f"nodes must be a power of two from 2 to 1024, got {nodes!r}")
+    joints = _bodies(swimmer).chain.n_joints
+    if batch.n_joints != joints:
+        raise GaitError(
+            f"the gaits have {batch.n_joints} joint angles, the swimmer {swimmer.name!r} {joints}"
+        )
+    if np.any(batch.pieces == 0):
+        raise GaitError(f"gait {int(np.argmin(batch.pieces))} of the batch has no pieces")
+    _check_budget(batch, nodes or FIRST_NODES)
+    return integrate(swimmer, batch, tol, nodes, nodes or _levels(batch), backend)
+
+
+def _warn_missed(error: np.ndarray, used: np.ndarray, tol: float) -> None:
+    missed = error > tol
+    if np.any(missed):
+        worst = int(np.argmax(error))
+        warnings.warn(
+            f"{int(missed.sum()):,} of {error.size:,} gaits did not reach the tolerance {tol:g} "
+            f"(largest error estimate {error[worst]:.3g}, gait {worst}, {used[worst]} nodes per piece): "
+            "split those paths into more pieces",
+            AccuracyWarning,
+            stacklevel=3,
+        )
 
 
 def net_motions(
@@ -518,40 +586,9 @@ def net_motions(
     swimmer = _as_swimmer(swimmer)
     batch = _as_batch(gaits)
     tol = positive("tol", tol, GaitError)
-    if nodes is not None:
-        if isinstance(nodes, bool) or nodes not in [2**k for k in range(1, 11)]:
-            raise GaitError(f"nodes must be a power of two from 2 to 1024, got {nodes!r}")
-    if batch.n_joints != swimmer.chain.n_joints:
-        raise GaitError(
-            f"the gaits have {batch.n_joints} joint angles, the swimmer {swimmer.name!r} "
-            f"{swimmer.chain.n_joints}"
-        )
-    if np.any(batch.pieces == 0):
-        raise GaitError(f"gait {int(np.argmin(batch.pieces))} of the batch has no pieces")
-    _check_budget(batch, nodes or FIRST_NODES)
-    levels = nodes or _levels(batch)
-    if backend_choice(backend) == "numba":
-        from . import _compiled
-
-        motion, error, used = _compiled.net_motions(swimmer, batch, tol, nodes, levels)
-    else:
-        motion, error, used = _numpy_motions(swimmer, batch, tol, nodes, levels)
-    if not np.all(np.isfinite(motion)):
-        bad = int(np.flatnonzero(~np.all(np.isfinite(motion), axis=1))[0])
-        raise ModelError(
-            f"the net motion of {swimmer.name!r} along gait {bad} of the batch is not finite: the "
-            "swimmer's numbers overflow double precision (or its resistance is singular)"
-        )
-    missed = error > tol
-    if nodes is None and np.any(missed):
-        worst = int(np.argmax(error))
-        warnings.warn(
-            f"{int(missed.sum()):,} of {len(batch):,} gaits did not reach the tolerance {tol:g} "
-            f"(largest error estimate {error[worst]:.3g}, gait {worst}, {used[worst]} nodes per piece): "
-            "split those paths into more pieces",
-            AccuracyWarning,
-            stacklevel=2,
-        )
+    motion, error, used = _checked(swimmer, batch, tol, nodes, backend)
+    if nodes is None:
+        _warn_missed(error, used, tol)
     return NetMotions(motion, error, used)
 
 
@@ -574,12 +611,14 @@ def amplitude_sweep(
         amplitude (:meth:`ShapePath.scaled`).
     amplitudes : array_like
         Radians (presets) or scale factors.
+    tol, backend
+        As :func:`net_motions` (whose :meth:`GaitBatch.scaled` batch also gives the error estimates).
 
     Returns
     -------
     ndarray, shape (n, 3)
-        ``(x, y, theta)`` per amplitude (swimmer length unit and radians); see :func:`net_motions`
-        for the error estimates.
+        ``(x, y, theta)`` per amplitude (swimmer length unit and radians). Computed in chunks of
+        4096 amplitudes, so that a sweep of millions holds only its result (24 bytes a point).
 
     Examples
     --------
@@ -589,16 +628,35 @@ def amplitude_sweep(
     >>> round(float(xy[0, 0] / PAPER.l0), 4)
     0.2686
     """
-    return net_motions(swimmer, sweep_batch(gait, amplitudes), tol=tol, backend=backend).motion
+    swimmer = _as_swimmer(swimmer)
+    tol = positive("tol", tol, GaitError)
+    path, amps = _sweep_path(gait, amplitudes)
+    out, error, used = np.empty((amps.size, 3)), np.empty(amps.size), np.empty(amps.size, dtype=np.int64)
+    for lo in range(0, amps.size, _CHUNK_GAITS):
+        hi = min(amps.size, lo + _CHUNK_GAITS)
+        out[lo:hi], error[lo:hi], used[lo:hi] = _checked(
+            swimmer, GaitBatch.scaled(path, amps[lo:hi]), tol, None, backend
+        )
+    _warn_missed(error, used, tol)
+    return out
+
+
+def _sweep_path(gait: object, amplitudes: object) -> tuple[object, np.ndarray]:
+    """The path to scale and the amplitudes, checked: a preset 1-5 by its own rules, or any path."""
+    amps = finite_array("amplitudes", amplitudes, (), GaitError).ravel()
+    if amps.size == 0:
+        raise GaitError("amplitudes must hold at least one value")
+    if isinstance(gait, (int, np.integer)) and not isinstance(gait, bool):
+        from ._gait_types import gait_preset
+
+        for a in (amps.min(), amps.max()):
+            gait_preset(int(gait), float(a))  # the preset's own checks (type, positive, radians)
+        return gait_preset(int(gait), 1.0), amps
+    if not hasattr(gait, "pieces"):
+        raise GaitError(f"gait must be a preset number 1-5 or a ShapePath, got {gait!r}")
+    return gait, amps
 
 
 def sweep_batch(gait: object, amplitudes: object) -> GaitBatch:
     """The batch of ``gait`` (a preset 1-5 or a path) at each amplitude, as :func:`amplitude_sweep`."""
-    if isinstance(gait, (int, np.integer)) and not isinstance(gait, bool):
-        from ._gait_types import gait_preset
-
-        amps = finite_array("amplitudes", amplitudes, (), GaitError).ravel()
-        for a in (amps.min(initial=1.0), amps.max(initial=1.0)):
-            gait_preset(int(gait), float(a))  # the preset's own checks (type, positive, radians)
-        gait = gait_preset(int(gait), 1.0)
-    return GaitBatch.scaled(gait, amplitudes)
+    return GaitBatch.scaled(*_sweep_path(gait, amplitudes))

@@ -14,31 +14,37 @@ cache directory where that is read-only), so later processes load it in well und
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 
 from . import _chebyshev as cheb
 from ._hydrodynamics import _bodies
 
-_kernel = None
+_kernels: tuple = ()
 _why = ""
+#: Batches of at most this many gaits run on the calling thread (a parallel launch costs ~50 us).
+SERIAL_BELOW = 8
+#: The finest degree of a first pass: the tables beyond it (0.3 s to build up to 1024) are built only
+#: for the gaits that need them, which run again from the start (the same result as one pass).
+FIRST_PASS_LEVELS = 128
 
 
-def _build():
-    global _kernel, _why
-    if _kernel is not None or _why:
-        return _kernel
+def _build() -> tuple:
+    global _kernels, _why
+    if _kernels or _why:
+        return _kernels
     try:
-        from ._kernel import motions
+        from ._kernel import motions, motions_serial
     except Exception as error:  # not installed, or broken on this platform
         _why = f"numba does not import ({type(error).__name__}: {error})"
-        return None
-    _kernel = motions
-    return _kernel
+        return ()
+    _kernels = (motions_serial, motions)
+    return _kernels
 
 
 def available() -> bool:
-    return _build() is not None
+    return bool(_build())
 
 
 def why_unavailable() -> str:
@@ -63,45 +69,48 @@ def _chebyshev_tables(levels: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return _tables[levels]
 
 
-def net_motions(swimmer, batch, tol: float, fixed: int | None, levels: int):
-    """Net motions, errors and nodes of every gait of ``batch`` (see :func:`purcell._batch.net_motions`)."""
-    from . import _budget
-    from ._batch import _CHUNK_GAITS, FIRST_NODES
-
-    kernel = _build()
+@lru_cache(maxsize=256)
+def _model(swimmer) -> tuple[np.ndarray, ...]:
+    """The swimmer's bodies and chain as the kernel's arrays."""
     bodies = _bodies(swimmer)
-    chain = bodies.chain
-    first = fixed or FIRST_NODES
-    # what the gaits need: the tables up to the finest level any of them may reach
-    s_fine, Qflat, qoff = _chebyshev_tables(levels)
-    G = len(batch)
-    motion, error, nodes = np.empty((G, 3)), np.empty(G), np.empty(G, dtype=np.int64)
-    args = (
+    return (
         bodies.link.astype(np.int64),
         np.ascontiguousarray(bodies.offset, dtype=float).reshape(-1, 2),
         bodies.isotropic.astype(float),
         bodies.normal_extra.astype(float),
         bodies.rotational.astype(float),
-        np.ascontiguousarray(chain.angle_map),
-        np.ascontiguousarray(chain.center_map),
-        s_fine,
-        Qflat,
-        qoff,
-        int(first),
-        int(levels),
-        fixed is not None,
-        float(tol),
-        1.0 / swimmer.l0,
+        np.ascontiguousarray(bodies.chain.angle_map),
+        np.ascontiguousarray(bodies.chain.center_map),
     )
+
+
+def net_motions(swimmer, batch, tol: float, fixed: int | None, levels: int):
+    """Net motions, errors and nodes of every gait of ``batch`` (see :func:`purcell._batch.net_motions`)."""
+    from . import _budget
+    from ._batch import _CHUNK_GAITS, FIRST_NODES
+
+    model = _model(swimmer)
+    settings = (int(fixed or FIRST_NODES), fixed is not None, float(tol), 1.0 / swimmer.l0)
+    G = len(batch)
+    motion, error, nodes = np.empty((G, 3)), np.empty(G), np.empty(G, dtype=np.int64)
     for lo in range(0, G, _CHUNK_GAITS):
         hi = min(G, lo + _CHUNK_GAITS)
         part = batch.select(np.arange(lo, hi)) if (lo, hi) != (0, G) else batch
-        _run(kernel, part, args, motion[lo:hi], error[lo:hi], nodes[lo:hi])
+        first = levels if fixed else min(levels, FIRST_PASS_LEVELS)
+        _run(part, model, settings, first, motion[lo:hi], error[lo:hi], nodes[lo:hi])
+        again = np.flatnonzero((error[lo:hi] > tol) & (nodes[lo:hi] == first + 1))
+        if first < levels and again.size:
+            m, e, k = np.empty((again.size, 3)), np.empty(again.size), np.empty(again.size, dtype=np.int64)
+            _run(part.select(again), model, settings, levels, m, e, k)
+            motion[lo + again], error[lo + again], nodes[lo + again] = m, e, k
         _budget.progress(f"integrated {hi:,} of {G:,} gaits")
     return motion, error, nodes
 
 
-def _run(kernel, part, args, motion, error, nodes) -> None:
+def _run(part, model, settings, levels, motion, error, nodes) -> None:
+    first, fixed, tol, inv_l0 = settings
+    serial, parallel = _build()
+    kernel = serial if len(part) < SERIAL_BELOW else parallel
     kernel(
         part.start,
         np.ascontiguousarray(part.base),
@@ -112,7 +121,13 @@ def _run(kernel, part, args, motion, error, nodes) -> None:
         part.harmonics,
         np.ascontiguousarray(part.cos),
         np.ascontiguousarray(part.sin),
-        *args,
+        *model,
+        *_chebyshev_tables(levels),
+        first,
+        levels,
+        fixed,
+        tol,
+        inv_l0,
         motion,
         error,
         nodes,

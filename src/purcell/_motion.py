@@ -17,8 +17,9 @@ import numpy as np
 
 from . import _budget
 from . import _chebyshev as cheb
+from ._batch import _piece_ends, cholesky_solve, path_table
 from ._errors import AccuracyWarning, GaitError, ModelError
-from ._hydrodynamics import connection_and_metric
+from ._hydrodynamics import _assemble, _bodies, _metric, _shapes, _solve
 from ._paths import ShapePath
 from ._sampling import sample_pieces
 from ._se2 import SE2
@@ -173,17 +174,25 @@ def velocities_and_power(
     """Body velocity per unit ``s`` ``(m, q, 3)`` and ``phi'^T M phi'`` ``(m, q)`` at the nodes.
 
     The nodes are the ``n + 1`` Chebyshev points, or the parameters ``s`` (``q`` of them) if given.
-    Evaluated in chunks of about :data:`~purcell._budget.EVALUATION_CHUNK` shapes, so that the
-    connection's temporaries stay bounded however many pieces the path has.
+    The velocity is the numpy backend's (:func:`purcell._batch.body_velocity`, to the bit). Evaluated
+    in chunks of about :data:`~purcell._budget.EVALUATION_CHUNK` shapes, so that the connection's
+    temporaries stay bounded however many pieces the path has.
     """
     s = cheb.nodes(n) if s is None else s
     m, q = len(path.pieces), len(s)
+    table = path_table(path)
     xi, density = np.empty((m, q, 3)), np.empty((m, q))
     step = max(1, _budget.EVALUATION_CHUNK // q)
     for lo in range(0, m, step):
-        phi, dphi = sample_pieces(path.pieces[lo : lo + step], s)
-        G, M = connection_and_metric(swimmer, phi)
-        xi[lo : lo + step] = np.einsum("mnij,mnj->mni", G, dphi)
+        rows = np.arange(lo, min(m, lo + step))
+        if table is not None:
+            phi, dphi = table.shapes(rows, s)
+        else:  # pieces of another kind: their own methods
+            phi, dphi = sample_pieces(path.pieces[lo : lo + step], s)
+        phi = _shapes(phi, _bodies(swimmer).chain.n_joints)
+        K, B, terms = _assemble(swimmer, phi)
+        xi[lo : lo + step] = -cholesky_solve(K, np.einsum("...ij,...j->...i", B, dphi))
+        M = _metric(terms, _solve(swimmer, K, B))
         density[lo : lo + step] = np.einsum("mni,mnij,mnj->mn", dphi, M, dphi)
     return xi, density
 
@@ -201,7 +210,7 @@ def _doubled(swimmer: Swimmer, path: ShapePath, n: int, xi: np.ndarray, density:
 
 def net_at(xi: np.ndarray, n: int) -> np.ndarray:
     """The net motion ``(3,)`` of body velocities ``xi`` sampled at the ``n + 1`` nodes of each piece."""
-    return _chain(_local_poses(xi, n)[:, -1])[-1]
+    return _chain(_piece_ends(xi, n))[-1]
 
 
 def resolve(swimmer: Swimmer, path: ShapePath, *, tol: float = DEFAULT_TOLERANCE) -> Resolved:
@@ -219,8 +228,7 @@ def resolve(swimmer: Swimmer, path: ShapePath, *, tol: float = DEFAULT_TOLERANCE
     previous = net_at(xi[:, ::2], n // 2)  # the nested coarse level, from every other node
     capped = ""
     while True:
-        local = _local_poses(xi, n)
-        starts = _chain(local[:, -1])
+        starts = _chain(_piece_ends(xi, n))  # as the numpy backend (to the bit)
         error = float(np.max(np.abs(starts[-1] - previous) * scale))
         if error <= tol or 2 * n > _MAX_NODES:
             break
@@ -245,10 +253,13 @@ def resolve(swimmer: Swimmer, path: ShapePath, *, tol: float = DEFAULT_TOLERANCE
             "numbers overflow double precision"
         )
     dissipation = density @ cheb.antiderivative_matrix(n)[-1]
+    local = _local_poses(xi, n)
     return Resolved(swimmer, path, n, local, starts, dissipation, error)
 
 
-def net_motion(swimmer: Swimmer, path: ShapePath, *, tol: float = DEFAULT_TOLERANCE) -> NetMotion:
+def net_motion(
+    swimmer: Swimmer, path: ShapePath, *, tol: float = DEFAULT_TOLERANCE, backend: str | None = None
+) -> NetMotion:
     """The exact net motion ``A_gamma`` of one pass along ``path`` from ``q = 0``.
 
     Parameters
@@ -258,6 +269,9 @@ def net_motion(swimmer: Swimmer, path: ShapePath, *, tol: float = DEFAULT_TOLERA
         Open or closed; the result depends only on the path, not its time law.
     tol : float, default 1e-11
         Target for the error estimate (positions relative to ``l0``, radians for ``theta``).
+    backend : {"numba", "numpy"}, optional
+        The kernel (:func:`purcell.net_motions`); default ``PURCELL_BACKEND``, else numba where it
+        imports. Both give the same result to rounding.
 
     Returns
     -------
@@ -268,7 +282,7 @@ def net_motion(swimmer: Swimmer, path: ShapePath, *, tol: float = DEFAULT_TOLERA
     -----
     Integrates eq. (6), ``qdot = D(theta) G(phi) phidot``: first ``theta(s)``, then the body velocity
     rotated by it, with Chebyshev collocation on each piece (docs/model.md §4). Pieces compose by
-    Proposition 1.
+    Proposition 1. This is the batched kernel of :func:`purcell.net_motions` on one gait.
 
     Examples
     --------
@@ -277,7 +291,30 @@ def net_motion(swimmer: Swimmer, path: ShapePath, *, tol: float = DEFAULT_TOLERA
     >>> round(m.x / PAPER.l0, 4)
     0.2686
     """
-    return resolve(swimmer, path, tol=tol).net
+    from ._batch import integrate
+
+    tol = positive("tol", tol, GaitError)
+    table = path_table(path)
+    if table is None:  # pieces of another kind: their own methods, in numpy
+        return resolve(swimmer, path, tol=tol).net
+    fits = _budget.check_integration(path, FIRST_NODES)
+    levels = FIRST_NODES
+    while 2 * levels <= _MAX_NODES and not fits(2 * levels):
+        levels *= 2
+    joints = _bodies(swimmer).chain.n_joints
+    if table.n_joints != joints:
+        raise ModelError(f"phi must have shape (..., {joints}), got a path of {table.n_joints} joint angles")
+    (motion,), (error,), (nodes,) = integrate(swimmer, table, tol, None, levels, backend)
+    if error > tol:
+        capped = fits(2 * levels) if levels < _MAX_NODES else ""
+        warnings.warn(
+            f"net motion did not reach the tolerance {tol:g} with {nodes} nodes per piece "
+            f"(error estimate {error:.3g}); " + (capped or "split the path into more pieces"),
+            AccuracyWarning,
+            stacklevel=2,
+        )
+    x, y, theta = motion
+    return NetMotion(float(x), float(y), float(theta), float(error), int(nodes))
 
 
 #: Most periods a history or a total may span (beyond, theta's rounding swamps the pose).

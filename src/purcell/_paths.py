@@ -55,6 +55,8 @@ class ShapePath:
 
     pieces: tuple[Piece, ...]
     name: str = field(default="path", compare=False)
+    #: The path as a one-gait :class:`purcell.GaitBatch` (built on first integration, then kept).
+    _table: object = field(default=None, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if not self.pieces:

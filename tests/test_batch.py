@@ -1,0 +1,238 @@
+"""The batched net motions: both backends compute the one-gait integrator's result, for many gaits at once.
+
+Agreement is measured as everywhere in purcell: positions relative to ``l0``, ``theta`` in radians.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import purcell as pc
+import reference_model as ref
+from purcell import _batch, _compiled
+from purcell._motion import resolve
+from strategies import fourier_paths, polygons
+from test_connection import VARIANTS, reference_params
+
+needs_numba = pytest.mark.skipif(not _compiled.available(), reason="numba does not import here")
+
+
+def _scaled_difference(swimmer, a, b):
+    """``|a - b|`` per gait, positions over ``l0``: the package's one measure of error."""
+    scale = np.array([1.0 / swimmer.l0, 1.0 / swimmer.l0, 1.0])
+    return np.max(np.abs(np.asarray(a) - np.asarray(b)) * scale, axis=-1)
+
+
+swimmers = st.builds(
+    lambda lengths, radius, ratio, drag, sphere: pc.Swimmer(
+        lengths,
+        radius,
+        drag_model=drag,
+        drag_ratio=ratio,
+        spheres=() if sphere is None else (pc.Sphere(sphere[0], (sphere[1], sphere[2]), sphere[3]),),
+    ),
+    st.tuples(*[st.floats(1.0, 30.0)] * 3),
+    st.floats(0.01, 0.5),
+    st.floats(0.5, 4.0),
+    st.sampled_from(["uniform", "slender"]),
+    st.none() | st.tuples(st.integers(0, 2), *[st.just(0.0) | st.floats(0.01, 5)] * 2, st.floats(0.1, 3)),
+)
+
+
+@needs_numba
+@settings(max_examples=40, deadline=None)
+@given(swimmer=swimmers, gaits=st.lists(polygons() | fourier_paths(), min_size=1, max_size=6))
+def test_the_compiled_kernel_equals_the_numpy_path(swimmer, gaits):
+    """Random swimmers (spheres anywhere, either drag) and gaits of both kinds: 1e-13 of l0 apart."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", pc.AccuracyWarning)
+        compiled = pc.net_motions(swimmer, gaits, backend="numba")
+        vectorised = pc.net_motions(swimmer, gaits, backend="numpy")
+        one_by_one = np.array([resolve(swimmer, g).net.as_array() for g in gaits])
+    assert np.all(_scaled_difference(swimmer, compiled.motion, vectorised.motion) <= 1e-13)
+    assert np.all(_scaled_difference(swimmer, vectorised.motion, one_by_one) <= 1e-13)
+    assert np.array_equal(compiled.nodes, vectorised.nodes) or np.all(compiled.error_estimate <= 1e-11)
+
+
+@pytest.mark.parametrize("backend", ["numpy", pytest.param("numba", marks=needs_numba)])
+@pytest.mark.parametrize("swimmer", VARIANTS, ids=str)
+def test_batched_motions_match_an_independent_integration(swimmer, backend):
+    """tests/reference_model.py: eq. (6) in the world frame with DOP853, written without purcell."""
+    vertices = [[-0.6, -0.5], [0.7, -0.4], [0.5, 0.6], [-0.4, 0.3], [-0.6, -0.5]]
+    gaits = [pc.polygon(vertices).scaled(f) for f in (0.5, 1.0)]
+    got = pc.net_motions(swimmer, gaits, backend=backend).motion
+    params = reference_params(swimmer)
+    for f, motion in zip((0.5, 1.0), got):
+        expected = ref.integrate_polygon(params, np.array(vertices) * f, rtol=1e-12, atol=1e-14)
+        assert _scaled_difference(swimmer, motion, expected) < 1e-10
+
+
+@pytest.mark.parametrize("backend", ["numpy", pytest.param("numba", marks=needs_numba)])
+def test_amplitude_sweep_of_a_preset_is_the_preset_at_each_amplitude(backend):
+    amplitudes = np.radians(np.linspace(1, 90, 37))
+    for number in range(1, 6):
+        swept = pc.amplitude_sweep("paper", number, amplitudes, backend=backend)
+        one = np.array([pc.net_motion(pc.PAPER, pc.gait_preset(number, a)).as_array() for a in amplitudes])
+        assert np.all(_scaled_difference(pc.PAPER, swept, one) <= 1e-13)
+
+
+def test_the_square_gait_sweep_gives_table_two():
+    """x/l0 = 0.2686 at 55 deg (docs/model.md §9), and the motion changes sign past the maximum (Fig. 15)."""
+    x = pc.amplitude_sweep(pc.PAPER, 1, np.radians([55.0, 20.0, 50.0]))[:, 0] / pc.PAPER.l0
+    assert x[0] == pytest.approx(0.26859254, abs=5e-9)
+    assert x[1] < x[2]  # growing with the amplitude below the maximum
+
+
+@pytest.mark.parametrize("backend", ["numpy", pytest.param("numba", marks=needs_numba)])
+def test_stacked_fourier_coefficients_are_the_fourier_gaits(backend):
+    rng = np.random.default_rng(5)
+    n, K = 12, 5
+    mean = rng.uniform(-0.2, 0.2, (n, 2))
+    cos = rng.uniform(-0.3, 0.3, (n, 2, K)) / np.arange(1, K + 1)
+    sin = rng.uniform(-0.3, 0.3, (n, 2, K)) / np.arange(1, K + 1)
+    batch = pc.GaitBatch.fourier(mean, cos, sin)
+    got = pc.net_motions(pc.SPERM, batch, backend=backend)
+    paths = [pc.fourier(mean[i], cos[i], sin[i]) for i in range(n)]
+    assert len(batch) == n and np.all(batch.pieces == 4 * K)
+    expected = np.array([pc.net_motion(pc.SPERM, p, backend="numpy").as_array() for p in paths])
+    assert np.all(_scaled_difference(pc.SPERM, got.motion, expected) <= 1e-13)
+    assert np.all(got.error_estimate <= 1e-11)
+
+
+def test_the_single_gait_call_is_the_numpy_integration_to_the_bit():
+    """The command line's single-gait commands (numpy, no compile at start-up) print what the API gives."""
+    for gait in (pc.gait_preset(3, 0.8), pc.ellipse((0.1, -0.2), (0.5, 0.3)), pc.polygon([[0, 0], [1, 0.5]])):
+        a = pc.net_motion(pc.SPERM, gait, backend="numpy")
+        b = resolve(pc.SPERM, gait).net
+        assert (a.x, a.y, a.theta, a.nodes) == (b.x, b.y, b.theta, b.nodes)
+
+
+@pytest.mark.parametrize("backend", ["numpy", pytest.param("numba", marks=needs_numba)])
+def test_a_gait_that_needs_many_nodes_gets_them(backend):
+    """Beyond the first pass (129 nodes), the gaits that need more run again with the finer tables."""
+    row = [0.0] * 7 + [0.25]
+    big = pc.fourier((0.0, 0.0), [row, row], [row, [0.0] * 8], pieces=2)  # 257 nodes on each arc
+    easy = pc.gait_preset(1, 0.5)
+    got = pc.net_motions(pc.PAPER, [easy, big, easy], backend=backend)
+    assert got.nodes[1] > 129 and got.nodes[0] <= 65
+    assert got.error_estimate[1] <= 1e-11
+    one = pc.net_motion(pc.PAPER, big, backend="numpy").as_array()
+    assert _scaled_difference(pc.PAPER, got.motion[1], one) <= 1e-13
+    assert np.array_equal(got.motion[0], got.motion[2])
+
+
+@pytest.mark.parametrize("backend", ["numpy", pytest.param("numba", marks=needs_numba)])
+def test_chunks_do_not_change_the_result(backend, monkeypatch):
+    amplitudes = np.radians(np.linspace(5, 80, 23))
+    whole = pc.amplitude_sweep("paper", 2, amplitudes, backend=backend)
+    monkeypatch.setattr(_batch, "_CHUNK_GAITS", 5)
+    monkeypatch.setattr(_batch, "_CHUNK_PIECES", 17)
+    assert np.all(
+        _scaled_difference(pc.PAPER, pc.amplitude_sweep("paper", 2, amplitudes, backend=backend), whole)
+        <= 1e-15
+    )
+
+
+@pytest.mark.parametrize("backend", ["numpy", pytest.param("numba", marks=needs_numba)])
+def test_fixed_nodes_give_a_smooth_function_of_the_parameters(backend):
+    """At fixed resolution, central differences of the amplitude converge at second order: what a
+    gradient by differences of perturbed gaits needs (the doubling would add jumps of ~tol)."""
+    a, h = 0.7, 1e-3
+    amps = [a - h, a + h, a - h / 2, a + h / 2]
+    x = pc.net_motions(pc.PAPER, pc.GaitBatch.scaled(pc.gait_preset(1, 1.0), amps), nodes=64, backend=backend)
+    assert np.all(x.nodes == 65)
+    coarse = (x.motion[1, 0] - x.motion[0, 0]) / (2 * h)
+    fine = (x.motion[3, 0] - x.motion[2, 0]) / h
+    # the analytic slope from the exact motion nearby: d x / d a
+    exact = (
+        pc.net_motion(pc.PAPER, pc.gait_preset(1, a + 1e-6)).x
+        - pc.net_motion(pc.PAPER, pc.gait_preset(1, a - 1e-6)).x
+    ) / 2e-6
+    assert abs(coarse - exact) / abs(exact) < 1e-5
+    assert abs(fine - exact) < abs(coarse - exact)
+
+
+def test_one_warning_names_how_many_gaits_missed_the_tolerance():
+    gaits = [pc.gait_preset(1, 0.5), pc.gait_preset(2, 0.5)]
+    with pytest.warns(pc.AccuracyWarning, match=r"2 of 2 gaits did not reach the tolerance 1e-30") as seen:
+        pc.net_motions(pc.PAPER, gaits, tol=1e-30, backend="numpy")
+    assert len(seen) == 1
+
+
+def test_backends_are_chosen_by_argument_or_environment(monkeypatch):
+    monkeypatch.setenv("PURCELL_BACKEND", "numpy")
+    assert _batch.backend_choice(None) == "numpy"
+    monkeypatch.setenv("PURCELL_BACKEND", "fortran")
+    with pytest.raises(pc.GaitError, match=r"PURCELL_BACKEND must be one of numba, numpy, got 'fortran'"):
+        pc.net_motion(pc.PAPER, pc.gait_preset(1, 0.5))
+    with pytest.raises(pc.GaitError, match=r"backend must be one of numba, numpy, got 'jax'"):
+        pc.net_motions(pc.PAPER, [pc.gait_preset(1, 0.5)], backend="jax")
+
+
+def test_without_numba_the_numpy_path_runs(monkeypatch):
+    """Where the compiler does not install, the default falls back; asking for it says why not."""
+    monkeypatch.delenv("PURCELL_BACKEND", raising=False)
+    monkeypatch.setattr(_compiled, "_kernels", ())
+    monkeypatch.setattr(_compiled, "_why", "numba does not import (ImportError: no module named 'numba')")
+    assert _batch.backend_choice(None) == "numpy"
+    assert pc.net_motion(pc.PAPER, pc.gait_preset(1, math.radians(55))).x / pc.PAPER.l0 == pytest.approx(
+        0.26859254, abs=5e-9
+    )
+    with pytest.raises(pc.GaitError, match=r"the numba backend is not available here: numba does not import"):
+        pc.net_motions(pc.PAPER, [pc.gait_preset(1, 0.5)], backend="numba")
+
+
+@pytest.mark.parametrize(
+    ("call", "message"),
+    [
+        (lambda: pc.amplitude_sweep("paper", 1, []), r"amplitudes must hold at least one value"),
+        (lambda: pc.amplitude_sweep("paper", 1, [0.5, 55.0]), r"more than 2 pi rad: it looks like degrees"),
+        (lambda: pc.amplitude_sweep("paper", 1, [0.5, -0.1]), r"amplitude must be positive"),
+        (lambda: pc.amplitude_sweep("paper", 6, [0.5]), r"gait type must be"),
+        (lambda: pc.amplitude_sweep("paper", 1, [0.5, math.nan]), r"amplitudes must be finite"),
+        (lambda: pc.amplitude_sweep("nobody", 1, [0.5]), r"nobody"),
+        (
+            lambda: pc.amplitude_sweep("paper", "square", [0.5]),
+            r"gait must be a preset number 1-5 or a ShapePath",
+        ),
+        (lambda: pc.amplitude_sweep("paper", pc.polygon([[0, 0], [1, 1]]), [2e3]), r"beyond 1000 rad"),
+        (
+            lambda: pc.net_motions(pc.PAPER, [pc.gait_preset(1, 0.5)], nodes=48),
+            r"nodes must be a power of two",
+        ),
+        (lambda: pc.net_motions(pc.PAPER, []), r"a batch needs at least one gait"),
+        (lambda: pc.net_motions(pc.PAPER, [pc.gait_preset(1, 0.5)], tol=0), r"tol must be positive"),
+        (lambda: pc.net_motions(3, [pc.gait_preset(1, 0.5)]), r"swimmer must be a Swimmer or a preset name"),
+        (lambda: pc.net_motions(pc.PAPER, ["square"]), r"gait 0 of the batch is not a shape path"),
+        (
+            lambda: pc.GaitBatch.fourier(np.zeros((2, 2)), np.zeros((2, 2, 3)), np.zeros((2, 2, 4))),
+            r"must have shape",
+        ),
+    ],
+)
+def test_bad_batches_are_refused_by_name(call, message):
+    with pytest.raises(pc.PurcellError, match=message):
+        call()
+
+
+def test_a_gait_too_large_for_the_budget_is_refused_before_any_work(monkeypatch):
+    monkeypatch.setattr(pc._budget, "MAX_EVALUATIONS", 1000)
+    big = pc.polygon(np.column_stack([np.linspace(0, 1, 80), np.zeros(80)]))
+    with pytest.raises(
+        pc.GaitError, match=r"gait 1 of the batch is too large to integrate: 17 nodes on each of its 79"
+    ):
+        pc.net_motions(pc.PAPER, [pc.gait_preset(1, 0.5), big], backend="numpy")
+
+
+def test_the_viscosity_scales_out_of_the_motion():
+    huge = dataclasses.replace(pc.PAPER, viscosity=1e100, name="huge")
+    # the net motion does not depend on the viscosity: a finite answer, not an overflow
+    x = pc.net_motions(huge, [pc.gait_preset(1, math.radians(55))], backend="numpy").motion[0, 0]
+    assert x / huge.l0 == pytest.approx(0.26859254, abs=5e-9)
