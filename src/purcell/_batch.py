@@ -142,6 +142,34 @@ class GaitBatch:
         )
 
     @classmethod
+    def concatenate(cls, batches: Sequence[GaitBatch]) -> GaitBatch:
+        """The gaits of ``batches``, one after the other (all of one number of joints)."""
+        batches = list(batches)
+        if not batches:
+            raise GaitError("a batch needs at least one gait")
+        joints = {b.n_joints for b in batches}
+        if len(joints) > 1:
+            raise GaitError(
+                f"the gaits of a batch must have one number of joint angles, got {sorted(joints)}"
+            )
+        rows = np.cumsum([0] + [len(b.base) for b in batches])
+        series = np.cumsum([0] + [len(b.harmonics) - 1 for b in batches])
+        harmonics = np.cumsum([0] + [len(b.cos) for b in batches])
+        return cls(
+            np.concatenate([[0]] + [b.start[1:] + r for b, r in zip(batches, rows)]).astype(np.int64),
+            np.concatenate([b.base for b in batches]),
+            np.concatenate([b.slope for b in batches]),
+            np.concatenate([b.t0 for b in batches]),
+            np.concatenate([b.span for b in batches]),
+            np.concatenate([np.where(b.series >= 0, b.series + k, -1) for b, k in zip(batches, series)]),
+            np.concatenate([[0]] + [b.harmonics[1:] + h for b, h in zip(batches, harmonics)]).astype(
+                np.int64
+            ),
+            np.concatenate([b.cos for b in batches]),
+            np.concatenate([b.sin for b in batches]),
+        )
+
+    @classmethod
     def scaled(cls, path: object, amplitudes: object) -> GaitBatch:
         """``path`` scaled about the origin by each of ``amplitudes`` (``ShapePath.scaled`` of each)."""
         one = path_table(path) or cls.from_paths([path])
@@ -470,10 +498,11 @@ def path_table(path: object) -> GaitBatch | None:
 def _as_batch(gaits: object) -> GaitBatch:
     if isinstance(gaits, GaitBatch):
         return gaits
-    if hasattr(gaits, "pieces"):  # one path
-        table = path_table(gaits)
-        return table if table is not None else GaitBatch.from_paths([gaits])
-    return GaitBatch.from_paths(gaits)  # type: ignore[arg-type]
+    paths = [gaits] if hasattr(gaits, "pieces") else list(gaits)  # type: ignore[call-overload]
+    tables = [path_table(p) if hasattr(p, "pieces") else None for p in paths]
+    if not paths or any(t is None for t in tables):
+        return GaitBatch.from_paths(paths)  # which names the gait it cannot take
+    return tables[0] if len(tables) == 1 else GaitBatch.concatenate(tables)
 
 
 def _as_swimmer(swimmer: object) -> Swimmer:

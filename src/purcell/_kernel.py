@@ -10,21 +10,24 @@ import numpy as np
 from numba import njit, prange
 
 
-@njit(cache=True, fastmath=False, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def velocity(phi, dphi, link, offset, iso, extra, rot, angle_map, center_map, work, out):
     """``xi`` (3,) at one shape ``phi`` with rate ``dphi`` (docs/model.md §3)."""
     N, J = angle_map.shape
-    alpha, tx, ty, cx, cy, da = work[0], work[1], work[2], work[3], work[4], work[5]
+    tx, ty, cx, cy, da = work[0], work[1], work[2], work[3], work[4]
     for k in range(N):
         a = 0.0
         r = 0.0
         for j in range(J):
             a += angle_map[k, j] * phi[j]
             r += angle_map[k, j] * dphi[j]
-        alpha[k] = a
         da[k] = r
-        tx[k] = math.cos(a)
-        ty[k] = math.sin(a)
+        if a == 0.0:  # the reference link, at every shape: no transcendental needed
+            tx[k] = 1.0
+            ty[k] = 0.0
+        else:
+            tx[k] = math.cos(a)
+            ty[k] = math.sin(a)
     for k in range(N):
         x = 0.0
         y = 0.0
@@ -87,7 +90,7 @@ def velocity(phi, dphi, link, offset, iso, extra, rot, angle_map, center_map, wo
     out[2] = -x2
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def sample(p, s, base, slope, t0, span, series, harmonics, cos, sin, phi, dphi):
     """``phi`` and ``d phi / ds`` of piece ``p`` at ``s``."""
     J = base.shape[1]
