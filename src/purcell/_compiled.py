@@ -56,14 +56,15 @@ _tables: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
 
 
 def _chebyshev_tables(levels: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Nodes of degree ``levels`` and every ``Q`` of degree ``1, 2, 4, ..., levels`` (flat, by offset)."""
+    """Nodes of degree ``levels`` and every ``Q`` of degree ``1, 2, 4, ..., levels``, transposed (flat,
+    by offset)."""
     if levels not in _tables:
         degrees = [2**k for k in range(int(math.log2(levels)) + 1)]
         offsets = np.zeros(levels + 1, dtype=np.int64)
         blocks, at = [], 0
         for n in degrees:
             offsets[n] = at
-            blocks.append(cheb.antiderivative_matrix(n).ravel())
+            blocks.append(np.ascontiguousarray(cheb.antiderivative_matrix(n).T).ravel())
             at += (n + 1) ** 2
         _tables[levels] = (cheb.nodes(levels), np.concatenate(blocks), offsets)
     return _tables[levels]

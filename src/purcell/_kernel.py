@@ -115,22 +115,29 @@ def sample(p, s, base, slope, t0, span, series, harmonics, cos, sin, phi, dphi):
 
 @njit(cache=True, nogil=True)
 def level_net(xi, m, n, stride, Qflat, qoff, out):
-    """Net motion from ``xi[:, ::stride]`` (``n + 1`` nodes per piece) into ``out`` (3,)."""
-    Q = Qflat[qoff[n] : qoff[n] + (n + 1) * (n + 1)].reshape(n + 1, n + 1)
+    """Net motion from ``xi[:, ::stride]`` (``n + 1`` nodes per piece) into ``out`` (3,).
+
+    ``Qflat[qoff[n]:]`` holds the transpose of the antiderivative matrix of degree ``n``, so that
+    ``theta = Q omega`` runs as contiguous multiply-adds over the nodes, one column at a time (each
+    ``theta_i`` still sums over ``j`` in order).
+    """
+    QT = Qflat[qoff[n] : qoff[n] + (n + 1) * (n + 1)].reshape(n + 1, n + 1)
     theta = np.empty(n + 1)
     heading = 0.0
     x = 0.0
     y = 0.0
     for p in range(m):
-        for i in range(n + 1):
-            acc = 0.0
-            for j in range(n + 1):
-                acc += Q[i, j] * xi[p, j * stride, 2]
-            theta[i] = acc
+        theta[:] = 0.0
+        for j in range(n + 1):
+            w = xi[p, j * stride, 2]
+            row = QT[j]
+            for i in range(n + 1):
+                theta[i] += row[i] * w
         ex = 0.0
         ey = 0.0
+        weights = QT[:, n]
         for j in range(n + 1):
-            w = Q[n, j]
+            w = weights[j]
             c, sn = math.cos(theta[j]), math.sin(theta[j])
             vx, vy = xi[p, j * stride, 0], xi[p, j * stride, 1]
             ex += w * (c * vx - sn * vy)
