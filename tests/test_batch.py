@@ -236,3 +236,57 @@ def test_the_viscosity_scales_out_of_the_motion():
     # the net motion does not depend on the viscosity: a finite answer, not an overflow
     x = pc.net_motions(huge, [pc.gait_preset(1, math.radians(55))], backend="numpy").motion[0, 0]
     assert x / huge.l0 == pytest.approx(0.26859254, abs=5e-9)
+
+
+@pytest.mark.parametrize("backend", ["numpy", pytest.param("numba", marks=needs_numba)])
+def test_a_complex_step_gives_the_derivative_to_rounding(backend):
+    """Complex parameters run through the same kernel: Im(f(p + i h)) / h = df/dp with no difference
+    error (h = 1e-30), what an optimiser's gradients need. Checked against Richardson-extrapolated
+    central differences, and against the other backend."""
+    a, h = 0.7, 1e-30
+    square = pc.gait_preset(1, 1.0)
+    step = pc.net_motions(pc.PAPER, pc.GaitBatch.scaled(square, [a + 1j * h]), nodes=64, backend=backend)
+    assert step.motion.dtype == complex
+    value = pc.net_motions(pc.PAPER, pc.GaitBatch.scaled(square, [a]), nodes=64, backend=backend).motion
+    assert _scaled_difference(pc.PAPER, step.motion.real, value) <= 1e-15  # the real part is the motion
+
+    def central(d):
+        m = pc.net_motions(pc.PAPER, pc.GaitBatch.scaled(square, [a - d, a + d]), nodes=64, backend=backend)
+        return (m.motion[1] - m.motion[0]) / (2 * d)
+
+    richardson = (4 * central(1e-3) - central(2e-3)) / 3
+    assert step.motion[0].imag[0] / h == pytest.approx(richardson[0], rel=1e-9)
+    # Fourier coefficients: the derivative of theta with respect to one sine coefficient
+    rng = np.random.default_rng(2)
+    mean, cos, sin = (
+        rng.uniform(-0.2, 0.2, (1, 2)),
+        rng.uniform(-0.3, 0.3, (1, 2, 3)),
+        rng.uniform(-0.3, 0.3, (1, 2, 3)),
+    )
+    bumped = sin.astype(complex)
+    bumped[0, 1, 0] += 1j * h
+    d_theta = (
+        pc.net_motions(pc.SPERM, pc.GaitBatch.fourier(mean, cos, bumped), nodes=64, backend=backend)
+        .motion[0, 2]
+        .imag
+        / h
+    )
+    other = "numpy" if backend == "numba" else "numba" if _compiled.available() else "numpy"
+    again = (
+        pc.net_motions(pc.SPERM, pc.GaitBatch.fourier(mean, cos, bumped), nodes=64, backend=other)
+        .motion[0, 2]
+        .imag
+        / h
+    )
+    assert d_theta == pytest.approx(again, rel=1e-12)
+    d = 1e-4
+    plus, minus = sin.copy(), sin.copy()
+    plus[0, 1, 0] += d
+    minus[0, 1, 0] -= d
+    both = pc.net_motions(
+        pc.SPERM,
+        pc.GaitBatch.fourier(np.repeat(mean, 2, 0), np.repeat(cos, 2, 0), np.concatenate([minus, plus])),
+        nodes=64,
+        backend=backend,
+    )
+    assert d_theta == pytest.approx((both.motion[1, 2] - both.motion[0, 2]) / (2 * d), rel=1e-6)

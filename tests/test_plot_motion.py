@@ -95,10 +95,12 @@ def test_snapshot_times_are_plain_numbers():
     assert [number(t) for t in (0, 0.5, 1000, 12345.6, 1 / 3)] == ["0", "0.5", "1000", "12350", "0.3333"]
 
 
-def test_simulation_title_shows_a_cancelled_component_as_zero(history):
-    fig = plot_simulation(PAPER, GAIT, history)
+def test_simulation_title_shows_a_cancelled_component_as_zero():
+    gait = gait_preset(1, math.radians(40))  # at 55 deg y happens to cancel to the bit; at 40 it does not
+    history = trajectory(PAPER, gait, periods=3, samples=40)
+    fig = plot_simulation(PAPER, gait, history)
     assert abs(history.net.y) > 0  # rounding noise, ~1e-16 l0, that the title must not print as a value
-    assert fig.get_suptitle() == "net motion per period: x/l0 = 0.2686, y/l0 = 0, theta = 0 deg"
+    assert fig.get_suptitle() == "net motion per period: x/l0 = 0.1596, y/l0 = 0, theta = 0 deg"
     assert fig.axes[1].get_title() == "paper ($l_0$ = 8.4 cm): 3 periods"
 
 

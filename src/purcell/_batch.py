@@ -85,6 +85,11 @@ class GaitBatch:
         return len(self.start) - 1
 
     @property
+    def dtype(self) -> np.dtype:
+        """``float64``, or ``complex128`` for gaits of complex parameters (a complex-step derivative)."""
+        return np.result_type(self.base, self.slope, self.cos, self.sin, float)
+
+    @property
     def n_joints(self) -> int:
         return self.base.shape[1]
 
@@ -173,7 +178,7 @@ class GaitBatch:
     def scaled(cls, path: object, amplitudes: object) -> GaitBatch:
         """``path`` scaled about the origin by each of ``amplitudes`` (``ShapePath.scaled`` of each)."""
         one = path_table(path) or cls.from_paths([path])
-        a = finite_array("amplitudes", amplitudes, (), GaitError).ravel()
+        a = _numbers("amplitudes", amplitudes).ravel()
         if a.size == 0:
             raise GaitError("amplitudes must hold at least one value")
         reach = float(np.max(np.abs(one.base) + np.abs(one.slope), initial=0.0)) + float(
@@ -220,12 +225,12 @@ class GaitBatch:
         pieces : int, optional
             Arcs per gait; default ``4 K`` (as :func:`purcell.fourier`).
         """
-        m = finite_array("mean", mean, (), GaitError)
+        m = _numbers("mean", mean)
         if m.ndim != 2:
             raise GaitError(f"mean must have shape (n, joints), got shape {m.shape}")
         n, J = m.shape
-        a = finite_array("cos", cos, (), GaitError)
-        b = finite_array("sin", sin, (), GaitError)
+        a = _numbers("cos", cos)
+        b = _numbers("sin", sin)
         if a.ndim != 3 or a.shape[:2] != (n, J) or b.shape != a.shape:
             raise GaitError(
                 f"cos and sin must have shape (n, joints, K) = ({n}, {J}, K), got {a.shape} and {b.shape}"
@@ -245,7 +250,7 @@ class GaitBatch:
         return cls(
             np.arange(n + 1, dtype=np.int64) * arcs,
             np.repeat(m, arcs, axis=0),
-            np.zeros((n * arcs, J)),
+            np.zeros((n * arcs, J), dtype=m.dtype),
             np.tile(cuts[:-1], n),
             np.tile(np.diff(cuts), n),
             (np.repeat(np.arange(n), arcs) if K else np.full(n * arcs, -1)).astype(np.int64),
@@ -277,8 +282,8 @@ class GaitBatch:
         """``phi`` and ``d phi / ds`` at parameters ``s`` (q,) of pieces ``rows`` (p,): ``(p, q, J)`` each."""
         s = np.asarray(s, dtype=float)
         base, slope = self.base[rows], self.slope[rows]
-        phi = base[:, None, :] + s[None, :, None] * slope[:, None, :]
-        dphi = np.broadcast_to(slope[:, None, :], phi.shape).copy()
+        phi = (base[:, None, :] + s[None, :, None] * slope[:, None, :]).astype(self.dtype, copy=False)
+        dphi = np.broadcast_to(slope[:, None, :], phi.shape).astype(self.dtype)
         series = self.series[rows]
         arcs = np.flatnonzero(series >= 0)
         if arcs.size:
@@ -300,6 +305,17 @@ class GaitBatch:
                     phi[arcs[sl]] += c @ a[sl] + w @ b[sl]
                     dphi[arcs[sl]] += span[sl, None, None] * ((w * -k) @ a[sl] + (c * k) @ b[sl])
         return phi, dphi
+
+
+def _numbers(name: str, value: object) -> np.ndarray:
+    """``value`` as a finite float array, or complex if it is complex (the parameters of a complex step)."""
+    array = np.asarray(value) if np.iscomplexobj(value) else None
+    if array is None:
+        return finite_array(name, value, (), GaitError)
+    array = array.astype(complex)
+    if not (np.all(np.isfinite(array.real)) and np.all(np.isfinite(array.imag))):
+        raise GaitError(f"{name} must be finite, got {value!r}")
+    return array
 
 
 def _ranges(starts: np.ndarray, counts: np.ndarray) -> np.ndarray:
@@ -345,7 +361,7 @@ def cholesky_solve(K: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 def _velocities(swimmer: Swimmer, batch: GaitBatch, rows: np.ndarray, s: np.ndarray) -> np.ndarray:
     """Body velocities ``(p, q, 3)`` at parameters ``s`` of pieces ``rows``, in bounded chunks."""
-    out = np.empty((rows.size, s.size, 3))
+    out = np.empty((rows.size, s.size, 3), dtype=batch.dtype)
     step = max(1, _budget.EVALUATION_CHUNK // max(1, s.size))
     for lo in range(0, rows.size, step):
         phi, dphi = batch.shapes(rows[lo : lo + step], s)
@@ -374,10 +390,10 @@ def _compose(ends: np.ndarray, counts: np.ndarray) -> np.ndarray:
     order, as ``_motion._chain`` makes for one gait (so both give the same bits).
     """
     g, width = counts.size, int(counts.max())
-    grid = np.zeros((g, width, 3))
+    grid = np.zeros((g, width, 3), dtype=ends.dtype)
     col = np.arange(ends.shape[0]) - np.repeat(np.concatenate([[0], np.cumsum(counts)[:-1]]), counts)
     grid[np.repeat(np.arange(g), counts), col] = ends
-    heading = np.zeros((g, width + 1))
+    heading = np.zeros((g, width + 1), dtype=ends.dtype)
     np.cumsum(grid[..., 2], axis=1, out=heading[:, 1:])
     c, s = np.cos(heading[:, :-1]), np.sin(heading[:, :-1])
     x = np.cumsum(c * grid[..., 0] - s * grid[..., 1], axis=1)[:, -1]
@@ -388,7 +404,7 @@ def _compose(ends: np.ndarray, counts: np.ndarray) -> np.ndarray:
 def _numpy_motions(swimmer: Swimmer, batch: GaitBatch, tol: float, fixed: int | None, levels: int) -> tuple:
     """Net motions, errors and nodes of every gait of ``batch``, by chunks of pieces."""
     G = len(batch)
-    motion, error, nodes = np.empty((G, 3)), np.empty(G), np.empty(G, dtype=np.int64)
+    motion, error, nodes = np.empty((G, 3), dtype=batch.dtype), np.empty(G), np.empty(G, dtype=np.int64)
     counts = batch.pieces
     cut = np.searchsorted(np.cumsum(counts), np.arange(_CHUNK_PIECES, counts.sum(), _CHUNK_PIECES))
     bounds = np.unique(np.concatenate([[0], cut + 1, [G]]))
@@ -403,7 +419,7 @@ def _numpy_motions(swimmer: Swimmer, batch: GaitBatch, tol: float, fixed: int | 
 def _numpy_chunk(swimmer: Swimmer, batch: GaitBatch, tol: float, fixed: int | None, levels: int) -> tuple:
     G = len(batch)
     scale = np.array([1.0 / swimmer.l0, 1.0 / swimmer.l0, 1.0])
-    motion, error, nodes = np.zeros((G, 3)), np.zeros(G), np.zeros(G, dtype=np.int64)
+    motion, error, nodes = np.zeros((G, 3), dtype=batch.dtype), np.zeros(G), np.zeros(G, dtype=np.int64)
     n = fixed or FIRST_NODES
     active = np.arange(G)
     rows = np.arange(len(batch.base))
@@ -421,7 +437,7 @@ def _numpy_chunk(swimmer: Swimmer, batch: GaitBatch, tol: float, fixed: int | No
         kept_rows = np.repeat(keep, counts[active])
         active, previous, xi = active[keep], net[keep], xi[kept_rows]
         rows = _ranges(batch.start[active], counts[active])
-        both = np.empty((rows.size, 2 * n + 1, 3))
+        both = np.empty((rows.size, 2 * n + 1, 3), dtype=xi.dtype)
         both[:, ::2] = xi
         both[:, 1::2] = _velocities(swimmer, batch, rows, cheb.nodes(2 * n)[1::2])
         xi, n = both, 2 * n

@@ -93,7 +93,8 @@ def net_motions(swimmer, batch, tol: float, fixed: int | None, levels: int):
     model = _model(swimmer)
     settings = (int(fixed or FIRST_NODES), fixed is not None, float(tol), 1.0 / swimmer.l0)
     G = len(batch)
-    motion, error, nodes = np.empty((G, 3)), np.empty(G), np.empty(G, dtype=np.int64)
+    kind = batch.dtype
+    motion, error, nodes = np.empty((G, 3), dtype=kind), np.empty(G), np.empty(G, dtype=np.int64)
     for lo in range(0, G, _CHUNK_GAITS):
         hi = min(G, lo + _CHUNK_GAITS)
         part = batch.select(np.arange(lo, hi)) if (lo, hi) != (0, G) else batch
@@ -101,7 +102,11 @@ def net_motions(swimmer, batch, tol: float, fixed: int | None, levels: int):
         _run(part, model, settings, first, motion[lo:hi], error[lo:hi], nodes[lo:hi])
         again = np.flatnonzero((error[lo:hi] > tol) & (nodes[lo:hi] == first + 1))
         if first < levels and again.size:
-            m, e, k = np.empty((again.size, 3)), np.empty(again.size), np.empty(again.size, dtype=np.int64)
+            m, e, k = (
+                np.empty((again.size, 3), dtype=kind),
+                np.empty(again.size),
+                np.empty(again.size, dtype=np.int64),
+            )
             _run(part.select(again), model, settings, levels, m, e, k)
             motion[lo + again], error[lo + again], nodes[lo + again] = m, e, k
         _budget.progress(f"integrated {hi:,} of {G:,} gaits")

@@ -90,13 +90,13 @@ def _assemble(swimmer: Swimmer, phi: np.ndarray) -> tuple[np.ndarray, np.ndarray
     """``K (..., 3, 3)`` and ``B (..., 3, J)`` summed over bodies, and the bodies' terms."""
     t = _terms(swimmer, phi)
     P_perp = np.einsum("...ij,...j->...i", t.P, t.perp)  # (..., B, 2)
-    K = np.empty(phi.shape[:-1] + (3, 3))
+    K = np.empty(phi.shape[:-1] + (3, 3), dtype=np.result_type(phi, float))
     K[..., :2, :2] = t.P.sum(axis=-3)
     K[..., :2, 2] = P_perp.sum(axis=-2)
     K[..., 2, :2] = K[..., :2, 2]
     K[..., 2, 2] = np.einsum("...bi,...bi->...", t.perp, P_perp) + t.d.sum()
     P_dr = np.einsum("...bij,...bjk->...bik", t.P, t.dr)  # (..., B, 2, J)
-    B = np.empty(phi.shape[:-1] + (3, phi.shape[-1]))
+    B = np.empty(phi.shape[:-1] + (3, phi.shape[-1]), dtype=K.dtype)
     B[..., :2, :] = P_dr.sum(axis=-3)
     B[..., 2, :] = np.einsum("...bi,...bij->...j", t.perp, P_dr) + t.d @ t.d_beta
     return K, B, t

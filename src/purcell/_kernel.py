@@ -26,8 +26,8 @@ def velocity(phi, dphi, link, offset, iso, extra, rot, angle_map, center_map, wo
             tx[k] = 1.0
             ty[k] = 0.0
         else:
-            tx[k] = math.cos(a)
-            ty[k] = math.sin(a)
+            tx[k] = np.cos(a)
+            ty[k] = np.sin(a)
     for k in range(N):
         x = 0.0
         y = 0.0
@@ -71,14 +71,14 @@ def velocity(phi, dphi, link, offset, iso, extra, rot, angle_map, center_map, wo
         b1 += pvy
         b2 += px * pvx + py * pvy + rot[b] * da[k]
     # -K^(-1) b by Cholesky, as purcell._batch.cholesky_solve
-    l00 = math.sqrt(k00) if k00 >= 0 else math.nan
+    l00 = np.sqrt(k00)  # nan where K is not positive definite
     l10 = k01 / l00
     l20 = k02 / l00
     q = k11 - l10 * l10
-    l11 = math.sqrt(q) if q >= 0 else math.nan
+    l11 = np.sqrt(q)
     l21 = (k12 - l20 * l10) / l11
     q = k22 - l20 * l20 - l21 * l21
-    l22 = math.sqrt(q) if q >= 0 else math.nan
+    l22 = np.sqrt(q)
     y0 = b0 / l00
     y1 = (b1 - l10 * y0) / l11
     y2 = (b2 - l20 * y0 - l21 * y1) / l22
@@ -122,7 +122,7 @@ def level_net(xi, m, n, stride, Qflat, qoff, out):
     ``theta_i`` still sums over ``j`` in order).
     """
     QT = Qflat[qoff[n] : qoff[n] + (n + 1) * (n + 1)].reshape(n + 1, n + 1)
-    theta = np.empty(n + 1)
+    theta = np.empty(n + 1, dtype=xi.dtype)
     heading = 0.0
     x = 0.0
     y = 0.0
@@ -138,11 +138,11 @@ def level_net(xi, m, n, stride, Qflat, qoff, out):
         weights = QT[:, n]
         for j in range(n + 1):
             w = weights[j]
-            c, sn = math.cos(theta[j]), math.sin(theta[j])
+            c, sn = np.cos(theta[j]), np.sin(theta[j])
             vx, vy = xi[p, j * stride, 0], xi[p, j * stride, 1]
             ex += w * (c * vx - sn * vy)
             ey += w * (sn * vx + c * vy)
-        c, sn = math.cos(heading), math.sin(heading)
+        c, sn = np.cos(heading), np.sin(heading)
         x += c * ex - sn * ey
         y += sn * ex + c * ey
         heading += theta[n]
@@ -185,9 +185,10 @@ def one_gait(
     lo, hi = start[g], start[g + 1]
     m = hi - lo
     N, J = angle_map.shape
-    xi = np.empty((m, levels + 1, 3))
-    work = np.empty((6, N))
-    phi, dphi, v = np.empty(J), np.empty(J), np.empty(3)
+    kind = motion.dtype  # float64, or complex128 for a complex-step derivative
+    xi = np.empty((m, levels + 1, 3), dtype=kind)
+    work = np.empty((6, N), dtype=kind)
+    phi, dphi, v = np.empty(J, dtype=kind), np.empty(J, dtype=kind), np.empty(3, dtype=kind)
     n = first
     stride = levels // n
     for p in range(m):
@@ -195,7 +196,7 @@ def one_gait(
             sample(lo + p, s_fine[i], base, slope, t0, span, series, harmonics, cos, sin, phi, dphi)
             velocity(phi, dphi, link, offset, iso, extra, rot, angle_map, center_map, work, v)
             xi[p, i, 0], xi[p, i, 1], xi[p, i, 2] = v[0], v[1], v[2]
-    previous, net = np.empty(3), np.empty(3)
+    previous, net = np.empty(3, dtype=kind), np.empty(3, dtype=kind)
     level_net(xi, m, n // 2, 2 * stride, Qflat, qoff, previous)
     while True:
         level_net(xi, m, n, stride, Qflat, qoff, net)

@@ -60,7 +60,8 @@ class Chain:
 
     def frames(self, phi: np.ndarray) -> LinkFrames:
         """Centres, axis angles and their shape derivatives of every link, for shapes ``(..., J)``."""
-        phi = np.asarray(phi, dtype=float)
+        phi = np.asarray(phi)
+        phi = phi if np.iscomplexobj(phi) else phi.astype(float, copy=False)  # complex: a complex step
         alpha = phi @ self.angle_map.T  # (..., N)
         tangent = np.stack([np.cos(alpha), np.sin(alpha)], axis=-1)  # (..., N, 2)
         normal = np.stack([-tangent[..., 1], tangent[..., 0]], axis=-1)
