@@ -1,0 +1,1 @@
+"""Benchmarks of purcell: ``python -m benchmarks`` (see :mod:`benchmarks.run`)."""
