@@ -631,8 +631,9 @@ def section_cli(rep: Report, quick: bool) -> None:
     rep.section("cli", f"`purcell {' '.join(args)}` as a subprocess")
     subprocess.run(cmd + args, check=True, capture_output=True)
     t, _ = timed(lambda: subprocess.run(cmd + args, check=True, capture_output=True), repeat)
-    rep.results["cli"].update(command=cmd + args, seconds=t, repeats=repeat)
-    rep.row(f"wall time ({repeat} runs, median)", ms(t), " ".join(cmd))
+    shown = ["purcell"] if script.exists() else ["python", "-m", "purcell"]  # no paths of this machine
+    rep.results["cli"].update(command=shown + args, seconds=t, repeats=repeat)
+    rep.row(f"wall time ({repeat} runs, median)", ms(t), " ".join(shown))
     rep.summary += [("`purcell simulate --swimmer paper --gait 1 --amplitude 55` wall time", ms(t))]
 
 
