@@ -1,0 +1,279 @@
+"""The CSV file of a sweep, written as chunks finish, and resumed after any interruption.
+
+Beside ``FILE.csv`` lies ``FILE.csv.sweep.json``, the sweep's full description
+(:meth:`~purcell.sweep.SweepSpec.description`), written atomically before the first row. The CSV holds a
+header and whole rows: each chunk's rows are appended in one write, flushed to disk (``fsync``) before
+the next. On opening an existing file, a trailing partial line (a write cut by SIGKILL or a full disk)
+is cut off, the indices present are collected, and only the missing rows are computed. A file of
+another sweep (its sidecar differs, or a CSV with rows and no sidecar) is refused, naming the
+difference. Once every row is there, the file is rewritten atomically in index order if chunks
+finished out of order.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import IO
+
+import numpy as np
+
+from .._errors import DataError
+from .._output import _signals_deferred, write_atomically
+from ._grid import COLUMNS, SweepSpec, differences
+
+__all__ = ["SweepStore", "sidecar_path"]
+
+_HEADER = (",".join(COLUMNS) + "\n").encode()
+_COPY_BLOCK = 1 << 20
+
+
+def sidecar_path(out: str | Path) -> Path:
+    """``FILE.csv.sweep.json`` beside ``out``."""
+    return Path(f"{out}.sweep.json")
+
+
+@dataclass
+class _Run:
+    """Consecutive rows of the file, indices ``first..last``, bytes ``[begin, end)``."""
+
+    first: int
+    last: int
+    begin: int
+    end: int
+
+
+class SweepStore:
+    """The output of one sweep, open for appending (use :meth:`open`).
+
+    Attributes
+    ----------
+    done : ndarray of bool, shape (points,)
+        Which grid points have their row in the file.
+    found : int
+        Rows that were in the file when it was opened.
+    """
+
+    def __init__(self, path: Path, spec: SweepSpec, done: np.ndarray, runs: list[_Run], fd: int) -> None:
+        self.path, self.spec, self.done, self._runs, self._fd = path, spec, done, runs, fd
+        self.found = int(done.sum())
+        self.written = 0
+
+    # ---- opening --------------------------------------------------------------------------------
+
+    @classmethod
+    def open(cls, out: str | Path, spec: SweepSpec) -> SweepStore:
+        """Create the sweep's files, or check and resume an existing pair.
+
+        Raises
+        ------
+        DataError
+            The files belong to another sweep (naming how), a CSV with rows has no sidecar, a row is not
+            one of this sweep's, another sweep is writing the file, or a file cannot be written.
+        """
+        path = Path(out)
+        side = sidecar_path(out)
+        description = spec.description()
+        current = json.loads(json.dumps(description))
+        exists = path.exists() and path.stat().st_size > 0
+        if side.exists():
+            try:
+                stored = json.loads(side.read_text(encoding="utf-8"))
+            except (OSError, UnicodeDecodeError, ValueError) as e:
+                raise DataError(f"cannot read {str(side)!r} as a sweep description: {e}") from None
+            diff = differences(stored, current)
+            if diff and exists:
+                more = f" (and {len(diff) - 1} more)" if len(diff) > 1 else ""
+                raise DataError(
+                    f"{str(path)!r} holds another sweep: its {diff[0]}{more} differs (described in "
+                    f"{str(side)!r}); give another --out, or remove both files to start again"
+                )
+            if diff:  # a description without its rows: nothing to keep
+                _write_json(side, description)
+        else:
+            if exists:
+                raise DataError(
+                    f"{str(path)!r} exists but is no sweep of purcell's (there is no {side.name!r} beside "
+                    "it): give another --out, or remove the file"
+                )
+            _write_json(side, description)
+        if not exists:
+            write_atomically(path, lambda f: f.write(_HEADER))
+        try:
+            fd = os.open(path, os.O_RDWR | os.O_APPEND)
+        except OSError as e:
+            raise DataError(f"cannot write {str(path)!r}: {e.strerror}") from None
+        try:
+            _lock(fd, path)
+            done, runs, end = _scan(fd, path, spec.points)
+            if end != os.fstat(fd).st_size:  # a partial last line: cut off before appending
+                os.ftruncate(fd, end)
+        except BaseException:
+            os.close(fd)
+            raise
+        return cls(path, spec, done, runs, fd)
+
+    # ---- writing --------------------------------------------------------------------------------
+
+    def chunk_done(self, chunk: int) -> bool:
+        lo, hi = self.spec.chunk_range(chunk)
+        return bool(self.done[lo:hi].all())
+
+    def missing_chunks(self) -> Iterator[int]:
+        """Chunks with at least one row missing, in order."""
+        for k in range(self.spec.chunks):
+            if not self.chunk_done(k):
+                yield k
+
+    def append(self, start: int, drag: str, r1: float, r2: float, result) -> int:
+        """Append the rows of a chunk's ``result`` that are missing; returns how many were written."""
+        n = len(result.amplitudes)
+        keep = ~self.done[start : start + n]
+        if not keep.any():
+            return 0
+        l0 = self.spec.swimmer.link_lengths[0]
+        motion = result.motion
+        prefix = f"{drag},{r1!r},{r2!r},"
+        lines = []
+        for i in np.flatnonzero(keep).tolist():
+            a = float(result.amplitudes[i])
+            x, y, theta = (float(v) for v in motion[i])
+            lines.append(
+                f"{start + i},{prefix}{a!r},{x!r},{y!r},{theta!r},{x / l0!r},{y / l0!r},"
+                f"{float(result.error_estimate[i])!r},{int(result.nodes[i])}\n"
+            )
+        data = "".join(lines).encode()
+        with _signals_deferred():  # a signal waits for the chunk's rows to be written whole
+            begin = os.lseek(self._fd, 0, os.SEEK_END)
+            try:
+                view = memoryview(data)
+                while view:
+                    view = view[os.write(self._fd, view) :]
+                os.fsync(self._fd)
+            except OSError as e:
+                raise DataError(
+                    f"cannot write {str(self.path)!r}: {e.strerror or e} (the rows written so far are kept: "
+                    "run the same sweep again to resume)"
+                ) from None
+        self.done[start : start + n] |= keep
+        self.written += int(keep.sum())
+        idx = np.flatnonzero(keep) + start
+        # runs of consecutive indices, for the final ordering
+        breaks = np.flatnonzero(np.diff(idx) != 1)
+        offsets = np.cumsum([len(line) for line in lines])
+        first = 0
+        for b in [*breaks.tolist(), len(idx) - 1]:
+            lo = begin + (int(offsets[first - 1]) if first else 0)
+            self._add_run(_Run(int(idx[first]), int(idx[b]), lo, begin + int(offsets[b])))
+            first = b + 1
+        return int(keep.sum())
+
+    def _add_run(self, run: _Run) -> None:
+        last = self._runs[-1] if self._runs else None
+        if last is not None and last.last + 1 == run.first and last.end == run.begin:
+            last.last, last.end = run.last, run.end
+        else:
+            self._runs.append(run)
+
+    @property
+    def complete(self) -> bool:
+        return bool(self.done.all())
+
+    @property
+    def in_order(self) -> bool:
+        return all(a.last < b.first for a, b in zip(self._runs, self._runs[1:]))
+
+    def finish(self) -> bool:
+        """Once complete, rewrite the file atomically in index order if it is not; returns whether it was
+        rewritten."""
+        if not self.complete or self.in_order:
+            return False
+        runs = sorted(self._runs, key=lambda r: r.first)
+
+        def copy(f: IO[bytes]) -> None:
+            f.write(_HEADER)
+            for run in runs:
+                os.lseek(self._fd, run.begin, os.SEEK_SET)
+                left = run.end - run.begin
+                while left:
+                    block = os.read(self._fd, min(left, _COPY_BLOCK))
+                    if not block:
+                        raise DataError(f"{str(self.path)!r} changed while it was being put in order")
+                    f.write(block)
+                    left -= len(block)
+
+        write_atomically(self.path, copy)
+        return True
+
+    def close(self) -> None:
+        if self._fd >= 0:
+            os.close(self._fd)
+            self._fd = -1
+
+
+def _write_json(path: Path, description: dict) -> None:
+    text = json.dumps(description, indent=1, allow_nan=False) + "\n"
+    write_atomically(path, lambda f: f.write(text.encode()))
+
+
+def _lock(fd: int, path: Path) -> None:
+    try:
+        import fcntl
+    except ImportError:  # no advisory locks here (Windows): one sweep per file is then the user's care
+        return
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        raise DataError(
+            f"another sweep is writing {str(path)!r} right now: wait for it, or give another --out"
+        ) from None
+    except OSError:
+        pass  # a file system without locks
+
+
+def _scan(fd: int, path: Path, points: int) -> tuple[np.ndarray, list[_Run], int]:
+    """The rows of the file: which indices are there, their runs, and where the last whole line ends."""
+    done = np.zeros(points, dtype=bool)
+    runs: list[_Run] = []
+    ncols = len(COLUMNS)
+    with os.fdopen(os.dup(fd), "rb") as f:
+        f.seek(0)
+        header = f.readline()
+        if header != _HEADER:
+            if not header.endswith(b"\n") and _HEADER.startswith(header):
+                raise DataError(
+                    f"{str(path)!r} has a partial header: remove it and its sidecar to start again"
+                )
+            raise DataError(
+                f"{str(path)!r} does not start with the header of a sweep ({_HEADER.decode().strip()!r})"
+            )
+        end = offset = len(header)
+        number = 1
+        for line in f:
+            number += 1
+            if not line.endswith(b"\n"):
+                break  # the partial last line of an interrupted write
+            fields = line.split(b",")
+            try:
+                index = int(fields[0])
+            except ValueError:
+                index = -1
+            if len(fields) != ncols or not 0 <= index < points:
+                raise DataError(
+                    f"line {number} of {str(path)!r} is not a row of this sweep ({line[:60]!r}): the file "
+                    "was edited? give another --out"
+                )
+            if done[index]:
+                raise DataError(f"line {number} of {str(path)!r} repeats the row of index {index}")
+            done[index] = True
+            last = runs[-1] if runs else None
+            if last is not None and last.last + 1 == index and last.end == offset:
+                last.last, last.end = index, offset + len(line)
+            else:
+                runs.append(_Run(index, index, offset, offset + len(line)))
+            offset += len(line)
+            end = offset
+    return done, runs, end

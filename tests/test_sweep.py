@@ -1,0 +1,399 @@
+"""``purcell sweep`` and :mod:`purcell.sweep`: the grid and its order, rows equal to the batched
+integrator's bit for bit whichever executor ran them (in process, a process pool, a Dask cluster with a
+worker killed mid-sweep), resumes after SIGKILL, Ctrl-C and a full disk that are exact, refusals."""
+
+from __future__ import annotations
+
+import dataclasses
+import errno
+import json
+import math
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import purcell as pc
+from clitools import GAITS, SWIMMERS, assert_refused, run, run_record
+from purcell._records import gait_to_dict
+from purcell.sweep import COLUMNS, DaskExecutor, LocalExecutor, Range, Ratios, SweepSpec, run_sweep
+
+GRID = ["--gait", "2", "--amplitudes", "10:60:6", "--ratios", "0.5:1.5:3x1", "--drag", "uniform,slender"]
+
+
+def _rows(path: Path) -> list[list[str]]:
+    lines = path.read_text().splitlines()
+    assert lines[0] == ",".join(COLUMNS)
+    return [line.split(",") for line in lines[1:]]
+
+
+def _sweep_process(*argv: str, backend: str | None = "numpy", stderr=subprocess.PIPE) -> subprocess.Popen:
+    env = {k: v for k, v in os.environ.items() if k != "PURCELL_BACKEND"}
+    if backend:
+        env["PURCELL_BACKEND"] = backend
+    return subprocess.Popen(
+        [sys.executable, "-m", "purcell", "sweep", *argv],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=stderr,
+        text=True,
+    )
+
+
+def _wait_for_rows(path: Path, rows: int, process: subprocess.Popen, limit: float = 30.0) -> None:
+    end = time.monotonic() + limit
+    while time.monotonic() < end:
+        if path.exists() and path.read_bytes().count(b"\n") > rows:
+            return
+        assert process.poll() is None, process.communicate()
+        time.sleep(0.01)
+    raise AssertionError(f"no {rows} rows in {limit} s")
+
+
+@pytest.fixture
+def numpy_backend(monkeypatch):
+    monkeypatch.setenv("PURCELL_BACKEND", "numpy")
+
+
+# ---- the grid and the rows -------------------------------------------------------------------------
+
+
+def test_rows_are_the_batched_net_motions_in_grid_order(capsys, tmp_path, numpy_backend):
+    out = tmp_path / "s.csv"
+    record = run_record(capsys, "sweep", *GRID, "--workers", "1", "--out", out)
+    results = record["results"]
+    assert (results["rows"], results["computed"], results["skipped"], results["points"]) == (36, 36, 0, 36)
+    assert record["gait"]["preset"] == 2 and record["units"]["angle"] == "rad"
+    rows = _rows(out)
+    assert [int(r[0]) for r in rows] == list(range(36))
+    amplitudes = np.linspace(math.radians(10), math.radians(60), 6)
+    unit = pc.gait_preset(2, 1.0)
+    for block, (drag, ratio) in enumerate((d, r) for d in ("uniform", "slender") for r in (0.5, 1.0, 1.5)):
+        mine = rows[6 * block : 6 * block + 6]
+        assert {(r[1], r[2], r[3]) for r in mine} == {(drag, repr(ratio), "1.0")}
+        assert [float(r[4]) for r in mine] == amplitudes.tolist()  # radians, repr: exact
+        swimmer = dataclasses.replace(pc.PAPER, link_lengths=(8.4, ratio * 8.4, 8.4), drag_model=drag)
+        m = pc.net_motions(swimmer, pc.GaitBatch.scaled(unit, amplitudes), backend="numpy")
+        assert np.array_equal(np.array([[float(v) for v in r[5:8]] for r in mine]), m.motion)
+        assert np.array_equal([float(r[8]) for r in mine], m.motion[:, 0] / 8.4)
+        assert np.array_equal([float(r[10]) for r in mine], m.error_estimate)
+    equal_links = dataclasses.replace(pc.PAPER, link_lengths=(8.4, 8.4, 8.4))  # l1/l0 = l2/l0 = 1
+    assert float(rows[9][5]) == pytest.approx(
+        pc.net_motion(equal_links, pc.gait_preset(2, amplitudes[3])).x, abs=1e-13
+    )
+
+
+def test_symmetric_ratios_and_a_gait_file_scaled_to_the_amplitude(capsys, tmp_path, numpy_backend):
+    out = tmp_path / "s.csv"
+    grid = ["--amplitudes", "20:55:3", "--ratios", "0.8:1.2:3", "--workers", "1"]
+    run_record(capsys, "sweep", "--gait", GAITS / "square.toml", *grid, "--out", out)
+    run_record(capsys, "sweep", "--gait", "1", *grid, "--out", tmp_path / "preset.csv")
+    rows, preset = _rows(out), _rows(tmp_path / "preset.csv")
+    assert [(r[2], r[3]) for r in rows] == [(r[2], r[2]) for r in rows]  # l2/l0 = l1/l0
+    assert [r[2] for r in rows[::3]] == ["0.8", "1.0", "1.2"]
+    for a, b in zip(rows, preset):  # the square file at 55 deg is preset 1; scaled, equal to rounding
+        assert a[:5] == b[:5]
+        assert [float(v) for v in a[5:8]] == pytest.approx([float(v) for v in b[5:8]], abs=1e-13)
+
+
+def test_the_swimmer_keeps_its_own_ratios_and_spheres(capsys, tmp_path, numpy_backend):
+    out = tmp_path / "s.csv"
+    run_record(capsys, "sweep", "--swimmer", "sperm", "--amplitudes", "55", "--workers", "1", "--out", out)
+    (row,) = _rows(out)
+    m = pc.net_motion(pc.SPERM, pc.gait_preset(1, math.radians(55)))
+    assert row[1:4] == ["uniform", repr(14 / 8.4), repr(14 / 8.4)]
+    assert float(row[5]) == pytest.approx(m.x, abs=1e-13)
+
+
+def test_the_python_api_and_its_chunks():
+    spec = SweepSpec(pc.PAPER, pc.gait_preset(1, 1.0), Range(0.1, 1.0, 2500), Ratios.parse("1x0.5:1:2"))
+    assert (spec.points, spec.chunks, spec.chunks_per_swimmer) == (5000, 6, 3)
+    assert spec.chunk_range(4) == (3500, 4500) and spec.point(2500)[:3] == ("uniform", 1.0, 1.0)
+    assert spec.description()["points"] == 5000
+    with pytest.raises(pc.ModelError, match="l1/l0 = 0.0 would make"):
+        Ratios.parse("0:1:3")
+    with pytest.raises(pc.ModelError, match="l1/l0 = 0.01"):  # a radius no smaller than l1 = 0.084
+        SweepSpec(pc.PAPER, pc.gait_preset(1, 1.0), Range(0.5), Ratios.parse("0.01:1:3x1"), drag=("slender",))
+    with pytest.raises(pc.GaitError, match="numpy.radians"):
+        SweepSpec(pc.PAPER, pc.gait_preset(1, 1.0), Range(5.0, 55.0, 3))
+
+
+# ---- resuming ----------------------------------------------------------------------------------
+
+
+def test_a_rerun_skips_and_a_cut_row_is_recomputed_exactly(capsys, tmp_path, numpy_backend):
+    out = tmp_path / "s.csv"
+    argv = ["sweep", *GRID, "--workers", "1", "--chunk", "4", "--out", out]
+    run_record(capsys, *argv)
+    whole = out.read_bytes()
+    again = run_record(capsys, *argv)["results"]
+    assert (again["rows"], again["computed"], again["skipped"]) == (36, 0, 36) and out.read_bytes() == whole
+    cut = whole.rindex(b"\n", 0, len(whole) - 1)
+    out.write_bytes(whole[: cut - 30])  # a torn write: the last row gone, the one before it half there
+    results = run_record(capsys, *argv)["results"]
+    assert (results["computed"], results["skipped"], results["rows"]) == (2, 34, 36)
+    assert out.read_bytes() == whole
+
+
+def test_a_full_disk_keeps_whole_rows_and_resumes_exactly(tmp_path, monkeypatch):
+    spec = SweepSpec(pc.PAPER, pc.gait_preset(3, 1.0), Range(0.2, 1.2, 40), backend="numpy", chunk_size=8)
+    reference = tmp_path / "ref.csv"
+    run_sweep(spec, reference, executor=LocalExecutor(1))
+    from purcell.sweep import _store
+
+    writes = []
+    real_write = os.write
+
+    def full_disk(fd, data):
+        writes.append(len(data))
+        if len(writes) == 3:  # the third chunk: half of it reaches the disk, then no space
+            real_write(fd, bytes(data[: len(data) // 2]))
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+        return real_write(fd, data)
+
+    out = tmp_path / "s.csv"
+    monkeypatch.setattr(_store.os, "write", full_disk)
+    with pytest.raises(pc.DataError, match="No space left on device.*resume"):
+        run_sweep(spec, out, executor=LocalExecutor(1))
+    monkeypatch.setattr(_store.os, "write", real_write)
+    assert not out.read_bytes().endswith(b"\n")  # a half row, as a full disk leaves it
+    again = run_sweep(spec, out, executor=LocalExecutor(1))
+    assert again.rows == 40 and 16 <= again.skipped < 24 and again.computed == 40 - again.skipped
+    assert out.read_bytes() == reference.read_bytes()
+
+
+def test_sigkill_mid_sweep_then_the_resume_is_exact(capsys, tmp_path, numpy_backend):
+    argv = ["--gait", "3", "--amplitudes", "5:90:3000", "--workers", "1", "--chunk", "50"]
+    out = tmp_path / "killed.csv"
+    process = _sweep_process(*argv, "--out", str(out))
+    _wait_for_rows(out, 5 * 50, process)
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    data = out.read_bytes()
+    assert b"\n3000," not in data and not data.startswith(b"999")  # killed before the end
+    out.write_bytes(data[: data.rindex(b"\n") - 7])  # and as if mid-write: a partial last row
+    results = run_record(capsys, "sweep", *argv, "--out", out)["results"]
+    assert (
+        results["rows"] == 3000
+        and results["skipped"] > 0
+        and results["computed"] + results["skipped"] == 3000
+    )
+    run_record(capsys, "sweep", *argv, "--out", tmp_path / "whole.csv")
+    assert out.read_bytes() == (tmp_path / "whole.csv").read_bytes()
+    assert [int(r[0]) for r in _rows(out)] == list(range(3000))  # every row once, in order
+
+
+def test_ctrl_c_stops_the_pool_in_one_line_and_the_resume_is_exact(capsys, tmp_path, numpy_backend):
+    argv = ["--gait", "3", "--amplitudes", "5:90:6000", "--workers", "2", "--chunk", "100"]
+    out = tmp_path / "s.csv"
+    process = _sweep_process(*argv, "--out", str(out))
+    _wait_for_rows(out, 300, process)
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=30)
+    assert process.returncode == 130 and err == "purcell: error: interrupted\n"
+    results = run_record(capsys, "sweep", *argv, "--out", out)["results"]
+    assert results["skipped"] >= 300 and results["computed"] + results["skipped"] == 6000
+    rows = _rows(out)
+    assert [int(r[0]) for r in rows] == list(range(6000))
+    spec = SweepSpec(pc.PAPER, pc.gait_preset(3, 1.0), Range(math.radians(5), math.radians(90), 6000))
+    m = pc.net_motions(pc.PAPER, pc.GaitBatch.scaled(spec.gait, spec.amplitudes.values()[-200:]))
+    assert np.array_equal(np.array([[float(v) for v in r[5:8]] for r in rows[-200:]]), m.motion)
+
+
+def test_another_sweep_in_the_file_is_refused_naming_the_difference(capsys, tmp_path, numpy_backend):
+    out = tmp_path / "s.csv"
+    run_record(capsys, "sweep", *GRID, "--workers", "1", "--out", out)
+    before = out.read_bytes()
+    changes = {
+        "amplitudes.count (there 6, here 7)": ["--amplitudes", "10:60:7"],
+        "swimmer.lengths": ["--swimmer", "asymmetric"],
+        "gait.vertices": ["--gait", "1"],
+        "drag (there": ["--drag", "uniform"],
+        "ratios.l1_over_l0.stop": ["--ratios", "0.5:2:3x1"],
+    }
+    for fragment, change in changes.items():
+        argv = [*GRID, "--workers", "1", "--out", out]
+        at = argv.index(change[0]) if change[0] in argv else None
+        argv = argv[:at] + change + argv[at + 2 :] if at is not None else change + argv
+        assert_refused(*run(capsys, "sweep", *argv), fragment)
+    assert out.read_bytes() == before
+    spec = SweepSpec(
+        pc.PAPER,
+        pc.gait_preset(2, 1.0),
+        Range(math.radians(10), math.radians(60), 6),
+        Ratios.parse("0.5:1.5:3x1"),
+        drag=("uniform", "slender"),
+        tol=1e-10,
+        gait_record=gait_to_dict(pc.gait_preset(2, 1.0), preset=2),
+    )
+    with pytest.raises(pc.DataError, match=r"tolerance \(there 1e-11, here 1e-10\)"):
+        run_sweep(spec, out, executor=LocalExecutor(1))
+    (tmp_path / "s.csv.sweep.json").unlink()  # rows without their description
+    assert_refused(*run(capsys, "sweep", *GRID, "--workers", "1", "--out", out), "no sweep of purcell's")
+    assert out.read_bytes() == before
+
+
+# ---- executors: pool and Dask, bit for bit -----------------------------------------------------
+
+
+def test_a_process_pool_gives_the_in_process_rows_bit_for_bit(capsys, tmp_path, monkeypatch):
+    monkeypatch.delenv("PURCELL_BACKEND", raising=False)  # the default backend, compiled
+    grid = ["--gait", "4", "--amplitudes", "5:90:300", "--ratios", "0.6:1.4:3", "--chunk", "100"]
+    one = run_record(capsys, "sweep", *grid, "--workers", "1", "--out", tmp_path / "one.csv")["results"]
+    pool = run_record(capsys, "sweep", *grid, "--workers", "2", "--out", tmp_path / "pool.csv")["results"]
+    assert one["backend"] == pool["backend"] == "numba" and pool["rows"] == 900
+    assert (tmp_path / "one.csv").read_bytes() == (tmp_path / "pool.csv").read_bytes()
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    distributed = pytest.importorskip("distributed")
+    with (
+        distributed.LocalCluster(
+            host="127.0.0.1", n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        ) as c,
+        distributed.Client(c, set_as_default=False) as client,
+    ):
+        yield c, client
+
+
+def test_a_dask_cluster_gives_the_local_rows_bit_for_bit(capsys, tmp_path, cluster, monkeypatch):
+    monkeypatch.delenv("PURCELL_BACKEND", raising=False)
+    grid = ["--gait", "5", "--amplitudes", "5:90:200", "--drag", "uniform,slender", "--chunk", "64"]
+    local = run_record(capsys, "sweep", *grid, "--workers", "1", "--out", tmp_path / "local.csv")["results"]
+    argv = [*grid, "--scheduler", cluster[0].scheduler_address, "--out", tmp_path / "dask.csv"]
+    remote = run_record(capsys, "sweep", *argv)["results"]
+    assert remote["executor"].startswith("dask") and remote["backend"] == local["backend"] == "numba"
+    assert (tmp_path / "local.csv").read_bytes() == (tmp_path / "dask.csv").read_bytes()
+
+
+def test_a_worker_killed_mid_sweep_costs_only_its_chunks(tmp_path, cluster):
+    c, client = cluster
+    spec = SweepSpec(pc.PAPER, pc.gait_preset(3, 1.0), Range(0.1, 2.0, 4000), backend="numpy", chunk_size=50)
+    killed: list[int] = []
+
+    def kill_one(rows: int, points: int) -> None:
+        if not killed:
+            pid = next(iter(client.run(os.getpid).values()))
+            os.kill(pid, signal.SIGKILL)
+            killed.append(pid)
+
+    result = run_sweep(
+        spec, tmp_path / "dask.csv", executor=DaskExecutor(c.scheduler_address), progress=kill_one
+    )
+    assert killed and killed[0] not in client.run(os.getpid).values()
+    assert (result.rows, result.computed) == (4000, 4000)
+    run_sweep(spec, tmp_path / "local.csv", executor=LocalExecutor(1))
+    rows = _rows(tmp_path / "dask.csv")
+    assert [int(r[0]) for r in rows] == list(range(4000))  # every row once, in order
+    assert (tmp_path / "dask.csv").read_bytes() == (tmp_path / "local.csv").read_bytes()
+
+
+# ---- progress ------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("quiet", [False, True])
+def test_a_progress_bar_on_a_terminal_only(tmp_path, quiet):
+    import fcntl
+    import pty
+    import struct
+    import termios
+
+    leader, follower = pty.openpty()
+    fcntl.ioctl(follower, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 100, 0, 0))
+    argv = ["--amplitudes", "5:90:50", "--workers", "1", "--out", str(tmp_path / "s.csv")]
+    process = _sweep_process(*argv, *(["--quiet"] if quiet else []), stderr=follower)
+    os.close(follower)
+    shown = b""
+    while True:
+        try:
+            block = os.read(leader, 4096)
+        except OSError:  # the terminal closed with the process
+            break
+        if not block:
+            break
+        shown += block
+    process.wait(timeout=30)
+    os.close(leader)
+    assert process.returncode == 0
+    assert (b"50/50" in shown and b"sweep" in shown) != quiet
+    assert quiet is False or shown == b""
+
+
+# ---- refusals ----------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "option, value, fragment",
+    [
+        ("--amplitudes", "1:90", "give START:STOP:N"),
+        ("--amplitudes", "90:1:10", "STOP must be larger than START"),
+        ("--amplitudes", "1:90:0", "N must be a whole number from 1"),
+        ("--amplitudes", "1:90:many", "N must be a whole number"),
+        ("--amplitudes", "one:90:10", "START must be an angle in degrees"),
+        ("--amplitudes", "0:90:10", "START must be in (0, 360] degrees"),
+        ("--amplitudes", "1:400:10", "STOP must be in (0, 360] degrees"),
+        ("--ratios", "0:1:3x1", "would make the length l1"),
+        ("--ratios", "1x-1", "would make the length l2"),
+        ("--ratios", "1xax1", "give R1xR2"),
+        ("--ratios", "1:nan:3", "must be finite"),
+        ("--drag", "uniform,viscous", "must be one of uniform, slender"),
+    ],
+)
+def test_bad_input_is_one_line_and_writes_nothing(capsys, tmp_path, option, value, fragment):
+    argv = ["--amplitudes", "10:50:5", "--workers", "1", "--out", tmp_path / "s.csv"]
+    argv = [option, value, *(argv[2:] if option == "--amplitudes" else argv)]
+    assert_refused(*run(capsys, "sweep", *argv), fragment)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_outputs_that_are_folders_or_inputs_are_refused(capsys, tmp_path):
+    swimmer = tmp_path / "mine.toml"
+    swimmer.write_bytes((SWIMMERS / "sperm.toml").read_bytes())
+    grid = ["--amplitudes", "10:50:5", "--workers", "1"]
+    assert_refused(*run(capsys, "sweep", *grid, "--out", tmp_path), "is a directory")
+    line = assert_refused(*run(capsys, "sweep", "--swimmer", swimmer, *grid, "--out", swimmer), "--out")
+    assert "input" in line or "TOML" in line
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["mine.toml"]
+
+
+def test_an_unreachable_scheduler_is_a_clear_error_within_seconds(capsys, tmp_path):
+    with socket.socket() as s:  # a port nobody listens on
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    start = time.monotonic()
+    argv = ["--amplitudes", "10:50:5", "--scheduler", f"tcp://127.0.0.1:{port}", "--out", tmp_path / "s.csv"]
+    assert_refused(*run(capsys, "sweep", *argv), "cannot reach the Dask scheduler")
+    assert time.monotonic() - start < 10
+    assert_refused(
+        *run(capsys, "sweep", *argv[:2], "--scheduler", "tls://x:1", *argv[-2:]), "tcp://HOST:PORT"
+    )
+    assert list(tmp_path.iterdir()) == []
+
+
+# ---- a million rows ------------------------------------------------------------------------------
+
+
+@pytest.mark.slow
+def test_a_million_points_in_bounded_memory(tmp_path):
+    import resource
+
+    out = tmp_path / "big.csv"
+    process = _sweep_process(
+        "--amplitudes", "1:180:10000", "--ratios", "0.5:1.5:100", "--out", str(out), "--json", backend=None
+    )
+    stdout, err = process.communicate(timeout=900)
+    assert process.returncode == 0, err
+    assert json.loads(stdout)["results"]["rows"] == 10**6
+    peak_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+    assert peak_mb < 300, peak_mb
+    with out.open() as f:
+        next(f)
+        for expected, line in enumerate(f):
+            assert int(line[: line.index(",")]) == expected
