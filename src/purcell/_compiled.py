@@ -35,11 +35,11 @@ def _build() -> tuple:
     if _kernels or _why:
         return _kernels
     try:
-        from ._kernel import motions, motions_serial
+        from ._kernel import motions, one_gait
     except Exception as error:  # not installed, or broken on this platform
         _why = f"numba does not import ({type(error).__name__}: {error})"
         return ()
-    _kernels = (motions_serial, motions)
+    _kernels = (one_gait, motions)
     return _kernels
 
 
@@ -115,9 +115,8 @@ def net_motions(swimmer, batch, tol: float, fixed: int | None, levels: int):
 
 def _run(part, model, settings, levels, motion, error, nodes) -> None:
     first, fixed, tol, inv_l0 = settings
-    serial, parallel = _build()
-    kernel = serial if len(part) < SERIAL_BELOW else parallel
-    kernel(
+    one, parallel = _build()
+    args = (
         part.start,
         np.ascontiguousarray(part.base),
         np.ascontiguousarray(part.slope),
@@ -138,3 +137,8 @@ def _run(part, model, settings, levels, motion, error, nodes) -> None:
         error,
         nodes,
     )
+    if len(part) < SERIAL_BELOW:  # a few gaits: on this thread, one call each
+        for g in range(len(part)):
+            one(g, *args)
+    else:
+        parallel(*args)

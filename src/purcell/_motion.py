@@ -213,6 +213,17 @@ def net_at(xi: np.ndarray, n: int) -> np.ndarray:
     return _chain(_piece_ends(xi, n))[-1]
 
 
+def warn_unsettled(what: str, tol: float, nodes: int, error: float, capped: str, stacklevel: int) -> None:
+    """The :class:`AccuracyWarning` of a doubling that stopped before its estimate met ``tol``: at the
+    finest level, or (``capped`` says why) at the last level the budget allows."""
+    warnings.warn(
+        f"{what} did not reach the tolerance {tol:g} with {nodes} nodes per piece "
+        f"(error estimate {error:.3g}); " + (capped or "split the path into more pieces"),
+        AccuracyWarning,
+        stacklevel=stacklevel,
+    )
+
+
 def resolve(swimmer: Swimmer, path: ShapePath, *, tol: float = DEFAULT_TOLERANCE) -> Resolved:
     """Integrate ``path``, doubling the Chebyshev nodes per piece until the net motion settles.
 
@@ -241,12 +252,7 @@ def resolve(swimmer: Swimmer, path: ShapePath, *, tol: float = DEFAULT_TOLERANCE
         )
         xi, density = _doubled(swimmer, path, n // 2, xi, density)
     if error > tol:
-        warnings.warn(
-            f"net motion did not reach the tolerance {tol:g} with {n + 1} nodes per piece "
-            f"(error estimate {error:.3g}); " + (capped or "split the path into more pieces"),
-            AccuracyWarning,
-            stacklevel=3,
-        )
+        warn_unsettled("net motion", tol, n + 1, error, capped, stacklevel=4)
     if not np.all(np.isfinite(starts)):
         raise ModelError(
             f"the net motion of {swimmer.name!r} along {path.name!r} is not finite: the swimmer's "
@@ -307,12 +313,7 @@ def net_motion(
     (motion,), (error,), (nodes,) = integrate(swimmer, table, tol, None, levels, backend)
     if error > tol:
         capped = fits(2 * levels) if levels < _MAX_NODES else ""
-        warnings.warn(
-            f"net motion did not reach the tolerance {tol:g} with {nodes} nodes per piece "
-            f"(error estimate {error:.3g}); " + (capped or "split the path into more pieces"),
-            AccuracyWarning,
-            stacklevel=2,
-        )
+        warn_unsettled("net motion", tol, nodes, error, capped, stacklevel=3)
     x, y, theta = motion
     return NetMotion(float(x), float(y), float(theta), float(error), int(nodes))
 

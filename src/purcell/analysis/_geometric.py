@@ -22,16 +22,22 @@ arrays and compare by identity.
 from __future__ import annotations
 
 import math
-import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
 from .. import _budget
 from .. import _chebyshev as cheb
-from .._errors import AccuracyWarning, ModelError
+from .._errors import ModelError
 from .._hydrodynamics import local_connection
-from .._motion import DEFAULT_TOLERANCE, FIRST_NODES, ROUNDING_FACTOR, body_velocities, resolve
+from .._motion import (
+    DEFAULT_TOLERANCE,
+    FIRST_NODES,
+    ROUNDING_FACTOR,
+    body_velocities,
+    resolve,
+    warn_unsettled,
+)
 from .._paths import ShapePath
 from .._swimmer import Swimmer
 from .._validate import choice, finite_array, positive
@@ -323,12 +329,7 @@ def _quadrature(swimmer: Swimmer, path: ShapePath, tol: float) -> tuple[np.ndarr
         previous, n = current, 2 * n
         _budget.progress(f"body-velocity integral with {n + 1} nodes on each of {len(path.pieces):,} pieces")
     if error > tol:
-        warnings.warn(
-            f"body-velocity integral did not reach the tolerance {tol:g} with {n + 1} nodes per piece "
-            f"(error estimate {error:.3g}); " + (capped or "split the path into more pieces"),
-            AccuracyWarning,
-            stacklevel=3,
-        )
+        warn_unsettled("body-velocity integral", tol, n + 1, error, capped, stacklevel=4)
     x, y, theta = magnitude
     return current, error, ROUNDING_FACTOR * np.finfo(float).eps * np.array([x + y, x + y, theta])
 
