@@ -116,7 +116,7 @@ def net_motions(swimmer, batch, tol: float, fixed: int | None, levels: int):
 def _run(part, model, settings, levels, motion, error, nodes) -> None:
     first, fixed, tol, inv_l0 = settings
     one, parallel = _build()
-    args = (
+    table = (
         part.start,
         np.ascontiguousarray(part.base),
         np.ascontiguousarray(part.slope),
@@ -126,16 +126,13 @@ def _run(part, model, settings, levels, motion, error, nodes) -> None:
         part.harmonics,
         np.ascontiguousarray(part.cos),
         np.ascontiguousarray(part.sin),
-        *model,
-        *_chebyshev_tables(levels),
-        first,
-        levels,
-        fixed,
-        tol,
-        inv_l0,
-        motion,
-        error,
-        nodes,
+    )
+    args = (
+        table,
+        model,
+        _chebyshev_tables(levels),
+        (first, levels, fixed, tol, inv_l0),
+        (motion, error, nodes),
     )
     if len(part) < SERIAL_BELOW:  # a few gaits: on this thread, one call each
         for g in range(len(part)):

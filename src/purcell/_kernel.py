@@ -152,54 +152,44 @@ def level_net(xi, m, n, stride, Qflat, qoff, out):
 
 
 @njit(cache=True, nogil=True)
-def one_gait(
-    g,
-    start,
-    base,
-    slope,
-    t0,
-    span,
-    series,
-    harmonics,
-    cos,
-    sin,
-    link,
-    offset,
-    iso,
-    extra,
-    rot,
-    angle_map,
-    center_map,
-    s_fine,
-    Qflat,
-    qoff,
-    first,
-    levels,
-    fixed,
-    tol,
-    inv_l0,
-    motion,
-    error,
-    nodes,
-):
+def evaluate(xi, lo, first, stride, s_fine, table, model, work, phi, dphi, v):
+    """Body velocities at nodes ``first, first + stride, ...`` (of ``s_fine``) of every piece of a gait."""
+    base, slope, t0, span, series, harmonics, cos, sin = table[1:]
+    link, offset, iso, extra, rot, angle_map, center_map = model
+    for p in range(xi.shape[0]):
+        for i in range(first, s_fine.size, stride):
+            sample(lo + p, s_fine[i], base, slope, t0, span, series, harmonics, cos, sin, phi, dphi)
+            velocity(phi, dphi, link, offset, iso, extra, rot, angle_map, center_map, work, v)
+            xi[p, i, 0], xi[p, i, 1], xi[p, i, 2] = v[0], v[1], v[2]
+
+
+@njit(cache=True, nogil=True)
+def one_gait(g, table, model, chebyshev, settings, out):
+    """The net motion of gait ``g``, doubling its nodes until its error estimate meets ``tol``.
+
+    ``table`` is the batch's arrays (``start, base, slope, t0, span, series, harmonics, cos, sin``),
+    ``model`` the swimmer's (``link, offset, iso, extra, rot, angle_map, center_map``), ``chebyshev``
+    the nodes and transposed ``Q`` tables, ``settings`` ``(first, levels, fixed, tol, inv_l0)`` and
+    ``out`` the ``(motion, error, nodes)`` arrays written at row ``g``.
+    """
+    start = table[0]
+    angle_map = model[5]
+    s_fine, Qflat, qoff = chebyshev
+    first, levels, fixed, tol, inv_l0 = settings
+    motion, error, nodes = out
     lo, hi = start[g], start[g + 1]
-    m = hi - lo
     N, J = angle_map.shape
     kind = motion.dtype  # float64, or complex128 for a complex-step derivative
-    xi = np.empty((m, levels + 1, 3), dtype=kind)
+    xi = np.empty((hi - lo, levels + 1, 3), dtype=kind)
     work = np.empty((6, N), dtype=kind)
     phi, dphi, v = np.empty(J, dtype=kind), np.empty(J, dtype=kind), np.empty(3, dtype=kind)
     n = first
     stride = levels // n
-    for p in range(m):
-        for i in range(0, levels + 1, stride):
-            sample(lo + p, s_fine[i], base, slope, t0, span, series, harmonics, cos, sin, phi, dphi)
-            velocity(phi, dphi, link, offset, iso, extra, rot, angle_map, center_map, work, v)
-            xi[p, i, 0], xi[p, i, 1], xi[p, i, 2] = v[0], v[1], v[2]
+    evaluate(xi, lo, 0, stride, s_fine, table, model, work, phi, dphi, v)
     previous, net = np.empty(3, dtype=kind), np.empty(3, dtype=kind)
-    level_net(xi, m, n // 2, 2 * stride, Qflat, qoff, previous)
+    level_net(xi, hi - lo, n // 2, 2 * stride, Qflat, qoff, previous)
     while True:
-        level_net(xi, m, n, stride, Qflat, qoff, net)
+        level_net(xi, hi - lo, n, stride, Qflat, qoff, net)
         err = max(
             abs(net[0] - previous[0]) * inv_l0, abs(net[1] - previous[1]) * inv_l0, abs(net[2] - previous[2])
         )
@@ -209,11 +199,9 @@ def one_gait(
             break
         previous[:] = net
         half = stride // 2
-        for p in range(m):
-            for i in range(half, levels + 1, stride):
-                sample(lo + p, s_fine[i], base, slope, t0, span, series, harmonics, cos, sin, phi, dphi)
-                velocity(phi, dphi, link, offset, iso, extra, rot, angle_map, center_map, work, v)
-                xi[p, i, 0], xi[p, i, 1], xi[p, i, 2] = v[0], v[1], v[2]
+        evaluate(
+            xi, lo, half, stride, s_fine, table, model, work, phi, dphi, v
+        )  # the odd nodes of the next level
         n, stride = 2 * n, half
     motion[g, 0], motion[g, 1], motion[g, 2] = net[0], net[1], net[2]
     error[g] = err
@@ -221,63 +209,7 @@ def one_gait(
 
 
 @njit(cache=True, parallel=True, nogil=True)
-def motions(
-    start,
-    base,
-    slope,
-    t0,
-    span,
-    series,
-    harmonics,
-    cos,
-    sin,
-    link,
-    offset,
-    iso,
-    extra,
-    rot,
-    angle_map,
-    center_map,
-    s_fine,
-    Qflat,
-    qoff,
-    first,
-    levels,
-    fixed,
-    tol,
-    inv_l0,
-    motion,
-    error,
-    nodes,
-):
-    for g in prange(start.size - 1):
-        one_gait(
-            g,
-            start,
-            base,
-            slope,
-            t0,
-            span,
-            series,
-            harmonics,
-            cos,
-            sin,
-            link,
-            offset,
-            iso,
-            extra,
-            rot,
-            angle_map,
-            center_map,
-            s_fine,
-            Qflat,
-            qoff,
-            first,
-            levels,
-            fixed,
-            tol,
-            inv_l0,
-            motion,
-            error,
-            nodes,
-        )
+def motions(table, model, chebyshev, settings, out):
+    """:func:`one_gait` of every gait of the batch, in parallel."""
+    for g in prange(table[0].size - 1):
+        one_gait(g, table, model, chebyshev, settings, out)
