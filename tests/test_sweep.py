@@ -256,7 +256,7 @@ def cluster():
     distributed = pytest.importorskip("distributed")
     with (
         distributed.LocalCluster(
-            host="127.0.0.1", n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+            host="127.0.0.1", n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0"
         ) as c,
         distributed.Client(c, set_as_default=False) as client,
     ):

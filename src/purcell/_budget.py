@@ -152,3 +152,9 @@ def progress(message: str) -> None:
     """Say what a long computation is doing, ``purcell: ...`` on the progress stream (if any)."""
     if _progress and time.monotonic() - _progress[1] >= PROGRESS_AFTER:
         print(f"purcell: {message} ...", file=_progress[0], flush=True)
+
+
+def announce(message: str) -> None:
+    """Say at once what is taking long (``purcell: ...`` on the progress stream, if a command set one)."""
+    if _progress:
+        print(f"purcell: {message} ...", file=_progress[0], flush=True)

@@ -43,6 +43,52 @@ def _build() -> tuple:
     return _kernels
 
 
+#: Seconds a first call may take before it says that the kernel is being compiled.
+COMPILE_NOTICE_AFTER = 2.0
+_ready = False
+
+
+def prepare() -> None:
+    """Compile the kernel (or load it from the disk cache) now, saying so if that takes long.
+
+    The first use on a machine compiles for about 10-20 s; the code is then cached on disk and later
+    processes load it in about a second. A process pool calls this before it starts its workers, so
+    that they all load the one compiled copy instead of each compiling its own.
+    """
+    global _ready
+    if _ready or not _build():
+        return
+    import threading
+
+    from . import _budget
+    from ._batch import GaitBatch
+    from ._presets import PAPER
+
+    notice = threading.Timer(
+        COMPILE_NOTICE_AFTER,
+        _budget.announce,
+        ("compiling the numba kernel, once for this installation (about 10-20 s; then cached on disk)",),
+    )
+    notice.daemon = True
+    notice.start()
+    try:
+        square = GaitBatch.fourier(
+            np.zeros((SERIAL_BELOW, 2)),
+            np.full((SERIAL_BELOW, 2, 1), 0.1),
+            np.full((SERIAL_BELOW, 2, 1), 0.1),
+        )
+        for part in (square.select(np.arange(1)), square):  # the one-gait call and the parallel loop
+            motion, error, nodes = (
+                np.empty((len(part), 3)),
+                np.empty(len(part)),
+                np.empty(len(part), dtype=np.int64),
+            )
+            _run(part, _model(PAPER), (16, True, 1.0, 1.0), 16, motion, error, nodes)
+    finally:
+        notice.cancel()
+    _ready = True
+
+
 def available() -> bool:
     return bool(_build())
 
@@ -90,6 +136,7 @@ def net_motions(swimmer, batch, tol: float, fixed: int | None, levels: int):
     from . import _budget
     from ._batch import _CHUNK_GAITS, FIRST_NODES
 
+    prepare()
     model = _model(swimmer)
     settings = (int(fixed or FIRST_NODES), fixed is not None, float(tol), 1.0 / swimmer.l0)
     G = len(batch)

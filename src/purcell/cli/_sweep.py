@@ -240,9 +240,9 @@ def _print_text(spec: SweepSpec, r: SweepResult, args, number: int | None, out) 
     a = spec.amplitudes
     amp = "phi0" if number is not None else "largest joint angle"
     print(
-        f"grid     {len(spec.drag)} drag ({', '.join(spec.drag)}) x {spec.ratios.count:,} ratio pairs x "
-        f"{a.count:,} amplitudes ({amp} {_deg(a.start)} to {_deg(a.stop)} deg) = {spec.points:,} points "
-        f"in {spec.chunks:,} chunks",
+        f"grid     {_count(len(spec.drag), 'drag model')} ({', '.join(spec.drag)}) x "
+        f"{_count(spec.ratios.count, 'ratio pair')} x {_count(a.count, 'amplitude')} ({amp} {_deg(a.start)} "
+        f"to {_deg(a.stop)} deg) = {_count(spec.points, 'point')} in {_count(spec.chunks, 'chunk')}",
         file=out,
     )
     print(f"ran on   {r.executor}, {spec.backend} backend", file=out)
@@ -250,6 +250,10 @@ def _print_text(spec: SweepSpec, r: SweepResult, args, number: int | None, out) 
     order = " (rewritten in index order)" if r.rewritten else ""
     print(f"rows     {r.computed:,} computed{resumed}: {r.rows:,} in {args.out}{order}", file=out)
     print(f"         described in {r.sidecar}", file=out)
+
+
+def _count(n: int, what: str) -> str:
+    return f"{n:,} {what}" + ("" if n == 1 else "s")
 
 
 def _deg(rad: float) -> str:

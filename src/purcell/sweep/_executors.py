@@ -97,9 +97,12 @@ class LocalExecutor:
         if w is not None and (isinstance(w, bool) or not isinstance(w, int) or w < 1):
             raise DataError(f"workers must be a whole number, at least 1, got {w!r}")
 
-    def describe(self) -> str:
+    def describe(self, chunks: int | None = None) -> str:
+        """Where ``chunks`` chunks run (a pool runs no more workers than chunks, and one in process)."""
         workers = self.workers or os.cpu_count() or 1
-        return "local, in this process" if workers == 1 else f"local, {workers} worker processes"
+        if chunks is not None:
+            workers = min(workers, chunks)
+        return "local, in this process" if workers <= 1 else f"local, {workers} worker processes"
 
     def check(self) -> None:
         """Nothing to check before a local sweep."""
@@ -168,7 +171,7 @@ class DaskExecutor:
     address: str
     timeout: float = 5.0
 
-    def describe(self) -> str:
+    def describe(self, chunks: int | None = None) -> str:
         return f"dask scheduler {self.address}"
 
     def check(self) -> None:

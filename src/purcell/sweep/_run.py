@@ -105,7 +105,11 @@ def run_sweep(
     executor = LocalExecutor() if executor is None else executor
     executor.check()  # e.g. an unreachable scheduler, before any file is written
     store = SweepStore.open(out, spec)
-    not_converged, largest = 0, 0.0
+    if spec.backend == "numba" and isinstance(executor, LocalExecutor):
+        from .. import _compiled
+
+        _compiled.prepare()  # compiled (or loaded) here once, so that pool workers load the cached copy
+    not_converged, largest, todo = 0, 0.0, 0
     others: dict[tuple[str, str], None] = {}
     try:
         todo = sum(1 for _ in store.missing_chunks())
@@ -153,5 +157,5 @@ def run_sweep(
         rewritten,
         not_converged,
         largest if math.isfinite(largest) else float("inf"),
-        executor.describe(),
+        executor.describe(todo),
     )
