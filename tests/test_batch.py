@@ -290,3 +290,38 @@ def test_a_complex_step_gives_the_derivative_to_rounding(backend):
         backend=backend,
     )
     assert d_theta == pytest.approx((both.motion[1, 2] - both.motion[0, 2]) / (2 * d), rel=1e-6)
+
+
+@needs_numba
+@pytest.mark.slow
+def test_the_first_compile_says_so_and_is_cached_for_the_next_process(tmp_path):
+    """A cold cache (a new NUMBA_CACHE_DIR): the first sweep compiles and says so; the next loads."""
+    import subprocess
+    import sys
+    import time
+
+    env = {**__import__("os").environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+    command = [
+        sys.executable,
+        "-c",
+        "import sys; from purcell.cli import main; sys.exit(main())",
+        "sweep",
+        "--gait",
+        "1",
+        "--amplitudes",
+        "5:90:20",
+        "--workers",
+        "1",
+        "--quiet",
+    ]
+    seconds = []
+    for k in range(2):
+        begin = time.perf_counter()
+        done = subprocess.run(
+            [*command, "--out", str(tmp_path / f"s{k}.csv")], env=env, capture_output=True, text=True
+        )
+        seconds.append(time.perf_counter() - begin)
+        assert done.returncode == 0, done.stderr
+        assert ("compiling the numba kernel" in done.stderr) == (k == 0)
+    assert seconds[1] < seconds[0] / 3
+    assert (tmp_path / "s0.csv").read_bytes() == (tmp_path / "s1.csv").read_bytes()
