@@ -134,16 +134,14 @@ class LocalExecutor:
         except BrokenProcessPool as e:
             raise PurcellError(
                 f"a worker process of the sweep died ({e}): the rows written so far are kept; run the same "
-                "sweep again to resume"
+                "sweep again to resume (a script that calls run_sweep with a process pool needs "
+                "`if __name__ == '__main__':` around the call)"
             ) from None
         finally:
-            processes = list((getattr(pool, "_processes", None) or {}).values())
+            # Chunks not started are dropped; those running finish (a chunk takes about a second) and the
+            # workers then exit by themselves. A worker is never killed: one killed while it sends its
+            # result leaves the pool's reader blocked on half a message, and the process hung at exit.
             pool.shutdown(wait=False, cancel_futures=True)
-            for p in processes:
-                if p.is_alive():
-                    p.terminate()
-            for p in processes:
-                p.join(timeout=5)
 
 
 def _order(future) -> int:

@@ -435,7 +435,8 @@ class SweepSpec:
     def description(self) -> dict[str, Any]:
         """Everything that determines the sweep's rows, JSON-ready (the sidecar file's content).
 
-        The swimmer's and gait's ``name`` are labels, kept but not compared (:func:`differences`).
+        The swimmer's and gait's ``name``, and which preset the gait came from, are labels, kept but not
+        compared (:func:`differences`): the gait's geometry is.
         """
         return {
             "format": "purcell-sweep 1",
@@ -454,7 +455,7 @@ class SweepSpec:
 
 
 #: Keys of a description that are labels only: a sweep is the same sweep whatever they say.
-_LABELS = {("swimmer", "name"), ("gait", "name")}
+_LABELS = {("swimmer", "name"), ("gait", "name"), ("gait", "preset"), ("gait", "amplitude")}
 
 
 def differences(stored: object, current: object, where: tuple[str, ...] = ()) -> list[str]:

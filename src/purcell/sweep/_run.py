@@ -8,7 +8,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from .._errors import AccuracyWarning, PurcellWarning
+from .._errors import AccuracyWarning, PurcellError, PurcellWarning
 from ._executors import DaskExecutor, LocalExecutor
 from ._grid import SweepSpec
 from ._store import SweepStore, sidecar_path
@@ -90,6 +90,12 @@ def run_sweep(
     AccuracyWarning
         Once, if any row's error estimate is above the tolerance.
 
+    Notes
+    -----
+    The process pool starts its workers by importing the calling script again ('spawn'): a script that
+    runs a sweep with more than one local worker must make the call under
+    ``if __name__ == "__main__":``, as with any ``multiprocessing`` pool.
+
     Examples
     --------
     >>> import tempfile, os
@@ -103,6 +109,14 @@ def run_sweep(
     ((5, 5, 0), (0, 5))
     """
     executor = LocalExecutor() if executor is None else executor
+    import multiprocessing
+
+    if multiprocessing.parent_process() is not None and isinstance(executor, LocalExecutor):
+        raise PurcellError(
+            "run_sweep was called while a worker process started: a script that runs a sweep on a "
+            'process pool must call it under `if __name__ == "__main__":` (the workers import the '
+            "script again), or use LocalExecutor(1)"
+        )
     executor.check()  # e.g. an unreachable scheduler, before any file is written
     store = SweepStore.open(out, spec)
     if spec.backend == "numba" and isinstance(executor, LocalExecutor):

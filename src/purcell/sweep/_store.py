@@ -86,10 +86,10 @@ class SweepStore:
                 raise DataError(f"cannot read {str(side)!r} as a sweep description: {e}") from None
             diff = differences(stored, current)
             if diff and exists:
-                more = f" (and {len(diff) - 1} more)" if len(diff) > 1 else ""
+                more = f", and {len(diff) - 3} more" if len(diff) > 3 else ""
                 raise DataError(
-                    f"{str(path)!r} holds another sweep: its {diff[0]}{more} differs (described in "
-                    f"{str(side)!r}); give another --out, or remove both files to start again"
+                    f"{str(path)!r} holds another sweep: its {'; '.join(diff[:3])}{more} differ "
+                    f"(described in {str(side)!r}); give another --out, or remove both files to start again"
                 )
             if diff:  # a description without its rows: nothing to keep
                 _write_json(side, description)
