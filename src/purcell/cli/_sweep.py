@@ -239,10 +239,12 @@ def _print_text(spec: SweepSpec, r: SweepResult, args, number: int | None, out) 
     header(out, spec.swimmer, spec.gait)
     a = spec.amplitudes
     amp = "phi0" if number is not None else "largest joint angle"
+    span = _deg(a.start) if a.count == 1 else f"{_deg(a.start)} to {_deg(a.stop)}"
     print(
         f"grid     {_count(len(spec.drag), 'drag model')} ({', '.join(spec.drag)}) x "
-        f"{_count(spec.ratios.count, 'ratio pair')} x {_count(a.count, 'amplitude')} ({amp} {_deg(a.start)} "
-        f"to {_deg(a.stop)} deg) = {_count(spec.points, 'point')} in {_count(spec.chunks, 'chunk')}",
+        f"{_count(spec.ratios.count, 'ratio pair')} x {_count(a.count, 'amplitude')} ({amp} {span} deg) = "
+        f"{_count(spec.points, 'point')} in {_count(spec.chunks, 'chunk')} (the swimmer above, with the grid's "
+        "ratios and drag)",
         file=out,
     )
     print(f"ran on   {r.executor}, {spec.backend} backend", file=out)
