@@ -116,7 +116,7 @@ def test_the_single_gait_call_is_the_numpy_integration_to_the_bit():
 
 @pytest.mark.parametrize("backend", ["numpy", pytest.param("numba", marks=needs_numba)])
 def test_a_gait_that_needs_many_nodes_gets_them(backend):
-    """Beyond the first pass (129 nodes), the gaits that need more run again with the finer tables."""
+    """Beyond the first pass (33 nodes), the gaits that need more run again with the finer tables."""
     row = [0.0] * 7 + [0.25]
     big = pc.fourier((0.0, 0.0), [row, row], [row, [0.0] * 8], pieces=2)  # 257 nodes on each arc
     easy = pc.gait_preset(1, 0.5)
@@ -325,3 +325,57 @@ def test_the_first_compile_says_so_and_is_cached_for_the_next_process(tmp_path):
         assert ("compiling the numba kernel" in done.stderr) == (k == 0)
     assert seconds[1] < seconds[0] / 3
     assert (tmp_path / "s0.csv").read_bytes() == (tmp_path / "s1.csv").read_bytes()
+
+
+def _table():
+    return pc.GaitBatch.from_paths(
+        [pc.gait_preset(1, 1.0), pc.gait_preset(2, 0.5), pc.ellipse((0, 0), (0.5, 0.3))]
+    )
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        ({"start": np.array([0, 4, 10, 99])}, r"start must rise from 0 to its 16 pieces"),
+        ({"start": np.array([0.0, 4, 12, 16])}, r"start must hold whole numbers"),
+        ({"harmonics": np.array([0, 100])}, r"harmonics must rise from 0"),
+        ({"series": np.full(16, 5)}, r"series must be -1 \(an edge\) or one of its 1 series"),
+        ({"base": np.zeros((15, 2))}, r"slope must have shape \(15, 2\)"),
+        ({"base": np.full((16, 2), np.nan)}, r"base must be finite"),
+        ({"cos": np.zeros((3, 3))}, r"cos must have shape"),
+        ({"t0": np.array(["a"] * 16)}, r"t0 must hold numbers"),
+    ],
+)
+def test_a_table_built_by_hand_is_checked_before_the_kernel_indexes_it(change, message):
+    """The compiled kernel reads the arrays unchecked: an inconsistent table is refused when built."""
+    with pytest.raises(pc.GaitError, match=message):
+        dataclasses.replace(_table(), **change)
+
+
+@pytest.mark.parametrize(
+    ("call", "message"),
+    [
+        (lambda b: pc.net_motions("paper", b, nodes=16.0), r"nodes must be a power of two"),
+        (lambda b: pc.net_motions("paper", None), r"gaits must be a GaitBatch or a sequence of ShapePath"),
+        (lambda b: b.select([5]), r"gait indices must be a non-empty list of numbers from 0 to 2"),
+        (lambda b: b.select([]), r"gait indices must be a non-empty list"),
+        (lambda b: b.select(np.array([True, False, True])), r"gait indices must hold whole numbers"),
+        (lambda b: b.select([0.7, 2.2]), r"gait indices must hold whole numbers"),
+        (lambda b: pc.GaitBatch.concatenate([pc.gait_preset(1, 1.0)]), r"concatenate takes GaitBatch tables"),
+        (lambda b: pc.GaitBatch.scaled(3, [1.0]), r"a gait must be a ShapePath, got 3"),
+        (
+            lambda b: pc.GaitBatch.fourier(np.zeros((0, 2)), np.zeros((0, 2, 1)), np.zeros((0, 2, 1))),
+            r"at least one gait",
+        ),
+    ],
+)
+def test_odd_calls_get_purcell_errors(call, message):
+    with pytest.raises(pc.GaitError, match=message):
+        call(_table())
+
+
+def test_select_takes_gaits_in_any_order():
+    table = _table()
+    both = pc.net_motions("paper", table.select(np.array([2, 0])), backend="numpy").motion
+    alone = pc.net_motions("paper", table, backend="numpy").motion
+    assert _scaled_difference(pc.PAPER, both, alone[[2, 0]]).max() <= 1e-15

@@ -42,6 +42,8 @@ FIRST_NODES, MAX_NODES = 16, 1024
 _CHUNK_PIECES = 4096
 #: Gaits handed to the compiled kernel at once (bounds the output and the table; progress between).
 _CHUNK_GAITS = 4096
+#: Most pieces (rows of the table, ~60 bytes each) built or integrated at once by a scaled sweep.
+CHUNK_ROWS = 1 << 20
 
 
 class NetMotions(NamedTuple):
@@ -80,6 +82,46 @@ class GaitBatch:
     harmonics: np.ndarray  # (S + 1,) int64
     cos: np.ndarray  # (H, J)
     sin: np.ndarray  # (H, J)
+
+    def __post_init__(self) -> None:
+        """Check the table's arrays against one another: the compiled kernel indexes them unchecked."""
+        whole = {name: _whole(name, getattr(self, name)) for name in ("start", "series", "harmonics")}
+        real = {
+            name: _reals(name, getattr(self, name), complex_ok=True)
+            for name in ("base", "slope", "cos", "sin")
+        }
+        real.update({name: _reals(name, getattr(self, name)) for name in ("t0", "span")})
+        for name, value in {**whole, **real}.items():
+            object.__setattr__(self, name, value)
+        start, series, harmonics = whole["start"], whole["series"], whole["harmonics"]
+        base = real["base"]
+        if base.ndim != 2 or base.shape[1] < 1:
+            raise GaitError(f"the batch's base must have shape (pieces, joints), got {base.shape}")
+        P, J = base.shape
+        shapes = {"slope": (P, J), "t0": (P,), "span": (P,), "series": (P,), "start": None, "harmonics": None}
+        for name, shape in shapes.items():
+            value = getattr(self, name)
+            if shape is not None and value.shape != shape or shape is None and value.ndim != 1:
+                want = "one dimension" if shape is None else f"shape {shape}"
+                raise GaitError(f"the batch's {name} must have {want}, got shape {value.shape}")
+        H = len(real["cos"])
+        for name in ("cos", "sin"):
+            if getattr(self, name).shape != (H, J):
+                raise GaitError(
+                    f"the batch's {name} must have shape ({H}, {J}), got {getattr(self, name).shape}"
+                )
+        if start.size < 2 or start[0] != 0 or start[-1] != P or np.any(np.diff(start) < 0):
+            raise GaitError(
+                f"the batch's start must rise from 0 to its {P} pieces, one entry per gait and one more, "
+                f"got {start[:8].tolist()}{' ...' if start.size > 8 else ''}"
+            )
+        if harmonics.size < 1 or harmonics[0] != 0 or harmonics[-1] != H or np.any(np.diff(harmonics) < 0):
+            raise GaitError(f"the batch's harmonics must rise from 0 to its {H} rows of coefficients")
+        if series.size and (series.min() < -1 or series.max() >= harmonics.size - 1):
+            raise GaitError(
+                f"the batch's series must be -1 (an edge) or one of its {harmonics.size - 1} series, "
+                f"got values from {series.min()} to {series.max()}"
+            )
 
     def __len__(self) -> int:
         return len(self.start) - 1
@@ -152,6 +194,9 @@ class GaitBatch:
         batches = list(batches)
         if not batches:
             raise GaitError("a batch needs at least one gait")
+        for k, b in enumerate(batches):
+            if not isinstance(b, GaitBatch):
+                raise GaitError(f"concatenate takes GaitBatch tables, got {type(b).__name__} at position {k}")
         joints = {b.n_joints for b in batches}
         if len(joints) > 1:
             raise GaitError(
@@ -229,6 +274,10 @@ class GaitBatch:
         if m.ndim != 2:
             raise GaitError(f"mean must have shape (n, joints), got shape {m.shape}")
         n, J = m.shape
+        if n == 0 or J == 0:
+            raise GaitError(
+                f"mean must hold at least one gait of at least one joint angle, got shape {m.shape}"
+            )
         a = _numbers("cos", cos)
         b = _numbers("sin", sin)
         if a.ndim != 3 or a.shape[:2] != (n, J) or b.shape != a.shape:
@@ -260,8 +309,14 @@ class GaitBatch:
         )
 
     def select(self, gaits: np.ndarray) -> GaitBatch:
-        """The sub-batch of the gaits with indices ``gaits`` (increasing)."""
-        gaits = np.asarray(gaits, dtype=np.int64)
+        """The sub-batch of the gaits with indices ``gaits`` (whole numbers from 0, in any order)."""
+        if np.size(gaits) == 0:
+            raise GaitError("gait indices must be a non-empty list of whole numbers")
+        gaits = _whole("gait indices", gaits)
+        if gaits.ndim != 1 or gaits.size == 0 or gaits.min() < 0 or gaits.max() >= len(self):
+            raise GaitError(
+                f"gait indices must be a non-empty list of numbers from 0 to {len(self) - 1}, got {gaits!r}"
+            )
         counts = self.pieces[gaits]
         rows = _ranges(self.start[gaits], counts)
         return GaitBatch(
@@ -305,6 +360,26 @@ class GaitBatch:
                     phi[arcs[sl]] += c @ a[sl] + w @ b[sl]
                     dphi[arcs[sl]] += span[sl, None, None] * ((w * -k) @ a[sl] + (c * k) @ b[sl])
         return phi, dphi
+
+
+def _whole(name: str, value: object) -> np.ndarray:
+    """``value`` as an int64 array, refusing floats and booleans (which would index silently wrong)."""
+    array = np.asarray(value)
+    if array.dtype.kind not in "iu" or array.dtype == bool:
+        raise GaitError(f"{name} must hold whole numbers (integers), got an array of {array.dtype}")
+    return array.astype(np.int64, copy=False)
+
+
+def _reals(name: str, value: object, complex_ok: bool = False) -> np.ndarray:
+    """``value`` as a finite float array (or complex, where allowed)."""
+    array = np.asarray(value)
+    kinds = "fiuc" if complex_ok else "fiu"
+    if array.dtype.kind not in kinds or array.dtype == bool:
+        raise GaitError(f"the batch's {name} must hold numbers, got an array of {array.dtype}")
+    array = array.astype(complex if array.dtype.kind == "c" else float, copy=False)
+    if not np.all(np.isfinite(array)):
+        raise GaitError(f"the batch's {name} must be finite")
+    return array
 
 
 def _numbers(name: str, value: object) -> np.ndarray:
@@ -504,6 +579,8 @@ def path_table(path: object) -> GaitBatch | None:
     """``path`` as a one-gait batch, kept on the path; ``None`` if it has pieces of another kind."""
     table = getattr(path, "_table", None)
     if table is None:
+        if not hasattr(path, "pieces"):
+            raise GaitError(f"a gait must be a ShapePath, got {path!r}")
         if not all(isinstance(p, (Edge, FourierArc)) for p in path.pieces):  # type: ignore[attr-defined]
             return None
         table = GaitBatch.from_paths([path])
@@ -514,7 +591,14 @@ def path_table(path: object) -> GaitBatch | None:
 def _as_batch(gaits: object) -> GaitBatch:
     if isinstance(gaits, GaitBatch):
         return gaits
-    paths = [gaits] if hasattr(gaits, "pieces") else list(gaits)  # type: ignore[call-overload]
+    if hasattr(gaits, "pieces"):
+        paths = [gaits]
+    elif isinstance(gaits, (list, tuple)) or (
+        hasattr(gaits, "__iter__") and not isinstance(gaits, (str, bytes))
+    ):
+        paths = list(gaits)  # type: ignore[call-overload]
+    else:
+        raise GaitError(f"gaits must be a GaitBatch or a sequence of ShapePath, got {gaits!r}")
     tables = [path_table(p) if hasattr(p, "pieces") else None for p in paths]
     if not paths or any(t is None for t in tables):
         return GaitBatch.from_paths(paths)  # which names the gait it cannot take
@@ -558,7 +642,11 @@ def integrate(
 
 def _checked(swimmer: Swimmer, batch: GaitBatch, tol: float, nodes: int | None, backend: str | None):
     if nodes is not None:
-        if isinstance(nodes, bool) or nodes not in [2**k for k in range(1, 11)]:
+        if (
+            not isinstance(nodes, (int, np.integer))
+            or isinstance(nodes, bool)
+            or nodes not in [2**k for k in range(1, 11)]
+        ):
             raise GaitError(f"nodes must be a power of two from 2 to 1024, got {nodes!r}")
     joints = _bodies(swimmer).chain.n_joints
     if batch.n_joints != joints:
@@ -673,17 +761,39 @@ def amplitude_sweep(
     >>> round(float(xy[0, 0] / PAPER.l0), 4)
     0.2686
     """
-    swimmer = _as_swimmer(swimmer)
     tol = positive("tol", tol, GaitError)
     path, amps = _sweep_path(gait, amplitudes)
-    out, error, used = np.empty((amps.size, 3)), np.empty(amps.size), np.empty(amps.size, dtype=np.int64)
-    for lo in range(0, amps.size, _CHUNK_GAITS):
-        hi = min(amps.size, lo + _CHUNK_GAITS)
+    motions = scaled_motions(swimmer, path, amps, tol=tol, backend=backend)
+    _warn_missed(motions.error_estimate, motions.nodes, tol)
+    return motions.motion
+
+
+def scaled_motions(
+    swimmer: Swimmer | str,
+    path: object,
+    amplitudes: np.ndarray,
+    *,
+    tol: float = 1e-11,
+    nodes: int | None = None,
+    backend: str | None = None,
+) -> NetMotions:
+    """:func:`net_motions` of ``path`` scaled by each of ``amplitudes``, without warnings, built and
+    integrated a chunk at a time: at most 4096 gaits and :data:`CHUNK_ROWS` pieces, so that a sweep of
+    millions of amplitudes, or of a gait of many pieces, holds only its result and one chunk."""
+    swimmer = _as_swimmer(swimmer)
+    tol = positive("tol", tol, GaitError)
+    amps = np.asarray(amplitudes).ravel()
+    pieces = len(path.pieces)  # type: ignore[attr-defined]
+    step = max(1, min(_CHUNK_GAITS, CHUNK_ROWS // max(1, pieces)))
+    kind = np.result_type(amps, float)
+    out, error = np.empty((amps.size, 3), dtype=kind), np.empty(amps.size)
+    used = np.empty(amps.size, dtype=np.int64)
+    for lo in range(0, amps.size, step):
+        hi = min(amps.size, lo + step)
         out[lo:hi], error[lo:hi], used[lo:hi] = _checked(
-            swimmer, GaitBatch.scaled(path, amps[lo:hi]), tol, None, backend
+            swimmer, GaitBatch.scaled(path, amps[lo:hi]), tol, nodes, backend
         )
-    _warn_missed(error, used, tol)
-    return out
+    return NetMotions(out, error, used)
 
 
 def _sweep_path(gait: object, amplitudes: object) -> tuple[object, np.ndarray]:

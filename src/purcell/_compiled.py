@@ -25,9 +25,11 @@ _kernels: tuple = ()
 _why = ""
 #: Batches of at most this many gaits run on the calling thread (a parallel launch costs ~50 us).
 SERIAL_BELOW = 8
-#: The finest degree of a first pass: the tables beyond it (0.3 s to build up to 1024) are built only
-#: for the gaits that need them, which run again from the start (the same result as one pass).
-FIRST_PASS_LEVELS = 128
+#: The finest degree of a first pass: most gaits settle by 33 nodes per piece, and each thread then
+#: holds 33 nodes a piece (24 MB for a gait of 30,000 pieces). The gaits that need more run again
+#: from the start up to the finest level (the same result as one pass); the tables beyond 32 (0.3 s
+#: to build up to 1024) are built only then.
+FIRST_PASS_LEVELS = 32
 
 
 def _build() -> tuple:
@@ -134,7 +136,7 @@ def _model(swimmer) -> tuple[np.ndarray, ...]:
 def net_motions(swimmer, batch, tol: float, fixed: int | None, levels: int):
     """Net motions, errors and nodes of every gait of ``batch`` (see :func:`purcell._batch.net_motions`)."""
     from . import _budget
-    from ._batch import _CHUNK_GAITS, FIRST_NODES
+    from ._batch import _CHUNK_GAITS, CHUNK_ROWS, FIRST_NODES
 
     prepare()
     model = _model(swimmer)
@@ -142,8 +144,7 @@ def net_motions(swimmer, batch, tol: float, fixed: int | None, levels: int):
     G = len(batch)
     kind = batch.dtype
     motion, error, nodes = np.empty((G, 3), dtype=kind), np.empty(G), np.empty(G, dtype=np.int64)
-    for lo in range(0, G, _CHUNK_GAITS):
-        hi = min(G, lo + _CHUNK_GAITS)
+    for lo, hi in _chunks(batch.pieces, _CHUNK_GAITS, CHUNK_ROWS):
         part = batch.select(np.arange(lo, hi)) if (lo, hi) != (0, G) else batch
         first = levels if fixed else min(levels, FIRST_PASS_LEVELS)
         _run(part, model, settings, first, motion[lo:hi], error[lo:hi], nodes[lo:hi])
@@ -158,6 +159,19 @@ def net_motions(swimmer, batch, tol: float, fixed: int | None, levels: int):
             motion[lo + again], error[lo + again], nodes[lo + again] = m, e, k
         _budget.progress(f"integrated {hi:,} of {G:,} gaits")
     return motion, error, nodes
+
+
+def _chunks(counts: np.ndarray, gaits: int, rows: int) -> list[tuple[int, int]]:
+    """Consecutive ranges of gaits of at most ``gaits`` gaits and (unless one gait alone is more)
+    ``rows`` pieces: each gait's threads then hold only their own chunk."""
+    out, lo, total = [], 0, 0
+    for g, c in enumerate(counts.tolist()):
+        if g > lo and (g - lo >= gaits or total + c > rows):
+            out.append((lo, g))
+            lo, total = g, 0
+        total += c
+    out.append((lo, len(counts)))
+    return out
 
 
 def _run(part, model, settings, levels, motion, error, nodes) -> None:
