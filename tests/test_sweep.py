@@ -152,7 +152,7 @@ def test_a_full_disk_keeps_whole_rows_and_resumes_exactly(tmp_path, monkeypatch)
 
     def full_disk(fd, data):
         writes.append(len(data))
-        if len(writes) == 3:  # the third chunk: half of it reaches the disk, then no space
+        if len(writes) == 4:  # the header, then the third chunk: half of it reaches the disk, then no space
             real_write(fd, bytes(data[: len(data) // 2]))
             raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
         return real_write(fd, data)
@@ -397,3 +397,274 @@ def test_a_million_points_in_bounded_memory(tmp_path):
         next(f)
         for expected, line in enumerate(f):
             assert int(line[: line.index(",")]) == expected
+
+
+# ---- robustness: concurrent writers, odd schedulers, orphaned workers, edited files --------------
+
+
+def _small_spec(**kw) -> SweepSpec:
+    return SweepSpec(
+        pc.PAPER, pc.gait_preset(1, 1.0), Range(0.2, 1.0, 12), backend="numpy", chunk_size=3, **kw
+    )
+
+
+def test_two_sweeps_started_at_once_on_one_new_file_one_is_refused(tmp_path):
+    import threading
+
+    specs = [_small_spec(), _small_spec(tol=1e-10)]  # two different sweeps: a mix would show
+    for attempt in range(10):
+        out = tmp_path / f"s{attempt}.csv"
+        barrier = threading.Barrier(2)
+        outcomes: list = [None, None]
+
+        def go(k: int, out=out, barrier=barrier, outcomes=outcomes) -> None:
+            barrier.wait()
+            try:
+                outcomes[k] = run_sweep(specs[k], out, executor=LocalExecutor(1))
+            except pc.DataError as e:
+                outcomes[k] = e
+
+        threads = [threading.Thread(target=go, args=(k,)) for k in (0, 1)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join(60)
+        errors = [str(o) for o in outcomes if isinstance(o, pc.DataError)]
+        assert len(errors) == 1, outcomes  # at once: the lock; one after the other: another sweep's file
+        assert "\n" not in errors[0]
+        assert "another sweep is writing" in errors[0] or "holds another sweep" in errors[0]
+        winner = next(k for k in (0, 1) if not isinstance(outcomes[k], pc.DataError))
+        stored = json.loads((tmp_path / f"s{attempt}.csv.sweep.json").read_text())
+        assert stored["tolerance"] == specs[winner].tol
+        reference = tmp_path / f"ref{winner}.csv"
+        if not reference.exists():
+            run_sweep(specs[winner], reference, executor=LocalExecutor(1))
+        assert out.read_bytes() == reference.read_bytes()
+
+
+def test_a_file_cut_within_its_header_starts_again(tmp_path):
+    out = tmp_path / "s.csv"
+    out.write_bytes(b"index,drag,l1")  # a crash while the header was written
+    result = run_sweep(_small_spec(), out, executor=LocalExecutor(1))
+    assert result.computed == 12 and [int(r[0]) for r in _rows(out)] == list(range(12))
+
+
+def _listener(kind: str):
+    import http.server
+    import threading
+
+    if kind == "http":
+        server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), http.server.SimpleHTTPRequestHandler)
+        server.daemon_threads = True
+        threading.Thread(target=server.serve_forever, daemon=True).start()
+        return server.server_address[1], server.shutdown, server.server_close
+    s = socket.socket()
+    s.bind(("127.0.0.1", 0))
+    s.listen()
+    held: list = []
+
+    def accept() -> None:
+        while True:
+            try:
+                held.append(s.accept()[0])  # accepted, never answered
+            except OSError:
+                return
+
+    threading.Thread(target=accept, daemon=True).start()
+    return s.getsockname()[1], lambda: [c.close() for c in held], s.close
+
+
+@pytest.mark.parametrize("kind", ["silent", "http"])
+def test_a_listener_that_is_no_dask_scheduler_is_refused_within_seconds(capsys, tmp_path, kind):
+    pytest.importorskip("distributed")
+    port, stop, close = _listener(kind)
+    try:
+        start = time.monotonic()
+        argv = [
+            "--amplitudes",
+            "5:90:3",
+            "--scheduler",
+            f"tcp://127.0.0.1:{port}",
+            "--out",
+            tmp_path / "s.csv",
+        ]
+        assert_refused(*run(capsys, "sweep", *argv), "no Dask scheduler answered at")
+        assert time.monotonic() - start < 10
+    finally:
+        stop()
+        close()
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_scheduler_lost_mid_sweep_is_one_clear_error_and_the_rows_are_kept(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    spec = SweepSpec(pc.PAPER, pc.gait_preset(3, 1.0), Range(0.1, 2.0, 4000), backend="numpy", chunk_size=50)
+    c = distributed.LocalCluster(
+        host="127.0.0.1", n_workers=1, threads_per_worker=1, processes=True, dashboard_address=":0"
+    )
+    try:
+        closed: list = []
+
+        def close_it(rows: int, points: int) -> None:
+            if not closed:
+                closed.append(rows)
+                c.close()
+
+        out = tmp_path / "s.csv"
+        start = time.monotonic()
+        with pytest.raises(pc.DataError, match="was lost mid-sweep.*kept; run the same sweep again") as e:
+            run_sweep(spec, out, executor=DaskExecutor(c.scheduler_address), progress=close_it)
+        assert "\n" not in str(e.value) and time.monotonic() - start < 30
+    finally:
+        c.close()
+    again = run_sweep(spec, out, executor=LocalExecutor(1))
+    assert again.skipped >= closed[0] and again.rows == 4000
+
+
+def _children(pid: int) -> list[int]:
+    found = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            found.append(int(stat.parent.name))
+    return found
+
+
+def _alive(pid: int) -> bool:
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs /proc")
+def test_the_pool_workers_exit_when_the_parent_is_killed(tmp_path):
+    argv = ["--gait", "3", "--amplitudes", "5:90:200000", "--workers", "2", "--chunk", "50"]
+    out = tmp_path / "s.csv"
+    process = _sweep_process(*argv, "--out", str(out))
+    try:
+        _wait_for_rows(out, 200, process)
+        workers = _children(process.pid)
+        assert len(workers) >= 2
+    finally:
+        process.send_signal(signal.SIGKILL)
+        process.wait()
+    end = time.monotonic() + 6
+    while time.monotonic() < end and any(_alive(p) for p in workers):
+        time.sleep(0.1)
+    left = [p for p in workers if _alive(p)]
+    for p in left:
+        os.kill(p, signal.SIGKILL)
+    assert not left
+
+
+def test_rows_that_are_not_this_sweeps_are_refused(tmp_path):
+    spec = _small_spec()
+    out = tmp_path / "s.csv"
+    run_sweep(spec, out, executor=LocalExecutor(1))
+    whole = out.read_text()
+    lines = whole.splitlines(keepends=True)
+    row = lines[4].split(",")
+    edits = {
+        "letters": "3,a,b,c,d,e,f,g,h,i,j,k\n",
+        "drag": ",".join([row[0], "slender", *row[2:]]),
+        "ratio": ",".join([*row[:2], "1.6666666666666667", *row[3:]]),
+        "amplitude": ",".join([*row[:4], repr(float(row[4]) + 1e-12), *row[5:]]),
+        "a number": ",".join([*row[:5], "x", *row[6:]]),
+        "nodes": ",".join([*row[:11], "17.5\n"]),
+    }
+    for what, line in edits.items():
+        out.write_text("".join([*lines[:4], line, *lines[5:]]))
+        with pytest.raises(pc.DataError, match=r"line 5 of .* is not a row of this sweep \(") as e:
+            run_sweep(spec, out, executor=LocalExecutor(1))
+        assert "\n" not in str(e.value), what
+    out.write_text(whole)
+    assert run_sweep(spec, out, executor=LocalExecutor(1)).skipped == 12
+
+
+def test_a_sidecar_too_deep_or_too_large_is_refused(capsys, tmp_path):
+    spec = _small_spec()
+    out = tmp_path / "s.csv"
+    run_sweep(spec, out, executor=LocalExecutor(1))
+    side = tmp_path / "s.csv.sweep.json"
+    side.write_text("[" * 100000 + "]" * 100000)
+    with pytest.raises(pc.DataError, match="cannot read .* as a sweep description"):
+        run_sweep(spec, out, executor=LocalExecutor(1))
+    side.write_bytes(b" " * (2 << 20) + b"{}")
+    with pytest.raises(pc.DataError, match="is not a sweep description: larger than 1 MiB"):
+        run_sweep(spec, out, executor=LocalExecutor(1))
+    side.write_text('{"format": "purcell-sweep 0"}')
+    with pytest.raises(pc.DataError) as e:
+        run_sweep(spec, out, executor=LocalExecutor(1))
+    message = str(e.value)
+    assert (
+        "differs from this sweep in: format (there " in message and "swimmer (not in the sidecar)" in message
+    )
+    assert "its the" not in message and "missing there" not in message
+
+
+def test_out_dash_is_refused(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert_refused(
+        *run(capsys, "sweep", "--amplitudes", "5:90:3", "--workers", "1", "--out", "-"), "--out needs a file"
+    )
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_full_disk_while_putting_rows_in_order_says_how_to_retry(tmp_path, monkeypatch):
+    from purcell.sweep import _store
+
+    spec = _small_spec()
+    out = tmp_path / "s.csv"
+    run_sweep(spec, out, executor=LocalExecutor(1))
+    lines = out.read_bytes().splitlines(keepends=True)
+    shuffled = lines[0] + b"".join(lines[7:]) + b"".join(lines[1:7])  # complete, out of order
+    out.write_bytes(shuffled)
+
+    def full(path, write):
+        raise pc.DataError(f"cannot write {str(path)!r}: No space left on device")
+
+    monkeypatch.setattr(_store, "write_atomically", full)
+    with pytest.raises(
+        pc.DataError, match="every row of the sweep is in .* not in index order.*run the same"
+    ):
+        run_sweep(spec, out, executor=LocalExecutor(1))
+    assert out.read_bytes() == shuffled
+    monkeypatch.undo()
+    again = run_sweep(spec, out, executor=LocalExecutor(1))
+    assert again.rewritten and again.computed == 0 and out.read_bytes() == b"".join(lines)
+
+
+def test_a_complete_sweep_on_a_read_only_file_system_is_reported_complete(tmp_path, monkeypatch):
+    from purcell.sweep import _store
+
+    spec = _small_spec()
+    out = tmp_path / "s.csv"
+    run_sweep(spec, out, executor=LocalExecutor(1))
+    whole = out.read_bytes()
+    real_open = os.open
+
+    def read_only(path, flags, *args):
+        if flags & (os.O_WRONLY | os.O_RDWR | os.O_CREAT):
+            raise OSError(errno.EROFS, os.strerror(errno.EROFS), str(path))
+        return real_open(path, flags, *args)
+
+    monkeypatch.setattr(_store.os, "open", read_only)
+    result = run_sweep(spec, out, executor=LocalExecutor(1))
+    assert (result.rows, result.computed, result.skipped) == (12, 0, 12) and out.read_bytes() == whole
+    out.write_bytes(whole[:-40])  # not complete: the rows cannot be added
+    with pytest.raises(pc.DataError, match="cannot write .*read-only"):
+        run_sweep(spec, out, executor=LocalExecutor(1))
+
+
+def test_the_work_of_a_whole_sweep_is_bounded_before_it_starts(monkeypatch):
+    """Grid points x pieces of the gait (docs/limits.md): refused by the spec, before any work or file."""
+    monkeypatch.setattr(pc._budget, "MAX_SWEEP_PIECES", 100)
+    with pytest.raises(
+        pc.DataError, match=r"would integrate 120 pieces \(30 grid points x 4 pieces of the gait\)"
+    ):
+        SweepSpec(pc.PAPER, pc.gait_preset(1, 1.0), Range(0.1, 1.0, 30))
+    assert SweepSpec(pc.PAPER, pc.gait_preset(1, 1.0), Range(0.1, 1.0, 25)).points == 25  # 100: at the limit

@@ -60,6 +60,10 @@ MAX_STRUCTURE_TERMS = 4_000_000
 #: Most pieces of one path (polygon edges, Fourier arcs): a gait file of 1 MiB holds ~150000 edges;
 #: every analysis of the gait visits each piece (100000 take ~10-40 s, depending on the command).
 MAX_PIECES = 100_000
+#: Most pieces integrated by one sweep: grid points x pieces of the gait. At about 33 nodes a piece
+#: and 0.1 us a node on one core of the compiled kernel: under three minutes a core at the limit; a
+#: million amplitudes of an 8-edge gait are 8 million.
+MAX_SWEEP_PIECES = 50_000_000
 #: Most spheres on one swimmer: each is a body of the connection at every shape evaluated.
 MAX_SPHERES = 100
 #: Seconds a command runs before it reports progress on standard error.

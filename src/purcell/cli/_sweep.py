@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import argparse
 import io
-import logging
 import os
 import sys
 from pathlib import Path
@@ -25,6 +24,7 @@ from ..sweep import (
     run_sweep,
     sidecar_path,
 )
+from ..sweep._executors import quiet_dask_loggers
 from ._common import (
     AMPLITUDE,
     add_swimmer_argument,
@@ -137,6 +137,8 @@ def _drag(text: str) -> tuple[str, ...]:
 
 def _sweep(args: argparse.Namespace, out: io.TextIOBase) -> Report:
     inputs = inputs_of(args)
+    if args.out.strip() == "-":
+        raise DataError("--out needs a file: a sweep's rows go to a file so that it can resume")
     check_writable(args.out, "--out", inputs)
     check_writable(sidecar_path(args.out), "--out's description", inputs)
     if Path(args.out).suffix.lower() == ".json":
@@ -148,7 +150,7 @@ def _sweep(args: argparse.Namespace, out: io.TextIOBase) -> Report:
         swimmer, path, args.amplitudes, args.ratios, args.drag, chunk_size=args.chunk, gait_record=record
     )
     if args.scheduler is not None:
-        logging.getLogger("distributed").setLevel(logging.ERROR)  # one line on failure, not a log
+        quiet_dask_loggers()  # one line on failure, not a log
         executor = DaskExecutor(args.scheduler)
     else:
         executor = LocalExecutor(args.workers)
@@ -243,8 +245,8 @@ def _print_text(spec: SweepSpec, r: SweepResult, args, number: int | None, out) 
     print(
         f"grid     {_count(len(spec.drag), 'drag model')} ({', '.join(spec.drag)}) x "
         f"{_count(spec.ratios.count, 'ratio pair')} x {_count(a.count, 'amplitude')} ({amp} {span} deg) = "
-        f"{_count(spec.points, 'point')} in {_count(spec.chunks, 'chunk')} (the swimmer above, with the grid's "
-        "ratios and drag)",
+        f"{_count(spec.points, 'point')} in {_count(spec.chunks, 'chunk')} (the swimmer above, with the "
+        "grid's ratios and drag)",
         file=out,
     )
     print(f"ran on   {r.executor}, {spec.backend} backend", file=out)

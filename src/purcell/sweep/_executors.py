@@ -15,7 +15,7 @@ import uuid
 import warnings
 from collections.abc import Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -54,12 +54,11 @@ def _no_progress() -> Iterator[None]:
 
 def compute_chunk(task: ChunkTask) -> ChunkResult:
     """Integrate one chunk: the gait at each of the task's amplitudes on its swimmer."""
-    from .._batch import GaitBatch, net_motions
+    from .._batch import scaled_motions
 
     with warnings.catch_warnings(record=True) as caught, _no_progress():
-        warnings.simplefilter("always")
-        batch = GaitBatch.scaled(task.gait, task.amplitudes)
-        m = net_motions(task.swimmer, batch, tol=task.tol, backend=task.backend)
+        warnings.simplefilter("always")  # (scaled_motions builds the table a bounded part at a time)
+        m = scaled_motions(task.swimmer, task.gait, task.amplitudes, tol=task.tol, backend=task.backend)
     seen: dict[tuple[str, str], None] = {}
     for w in caught:
         if not issubclass(w.category, AccuracyWarning):
@@ -76,6 +75,26 @@ def _init_worker() -> None:
     if "numba" in sys.modules:  # imported already (a preloaded module): limit its threads instead
         sys.modules["numba"].set_num_threads(1)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _watch_parent()
+
+
+def _watch_parent(interval: float = 0.5) -> None:
+    """Exit this worker once its parent is gone (SIGKILL leaves the pool's workers waiting forever on a
+    call queue whose writer they hold themselves)."""
+    import multiprocessing
+    import threading
+    import time
+
+    ppid = os.getppid()
+    parent = multiprocessing.parent_process()
+
+    def watch() -> None:
+        while True:
+            time.sleep(interval)
+            if os.getppid() != ppid or (parent is not None and not parent.is_alive()):
+                os._exit(1)
+
+    threading.Thread(target=watch, name="purcell-parent-watch", daemon=True).start()
 
 
 @dataclass(frozen=True)
@@ -151,6 +170,53 @@ def _order(future) -> int:
         return -1
 
 
+#: Loggers that distributed writes to (connection attempts, lost comms, tracebacks): quiet in a sweep,
+#: which says what went wrong in one line of its own.
+_DASK_LOGGERS = ("distributed", "tornado", "asyncio")
+
+
+def quiet_dask_loggers() -> list[tuple[object, int]]:
+    """Set distributed's and tornado's loggers to CRITICAL (each one: distributed's configuration gives
+    some, e.g. ``distributed.client``, levels of their own); returns their levels before."""
+    import logging
+
+    names = [n for n in logging.root.manager.loggerDict if n.split(".")[0] in _DASK_LOGGERS]
+    loggers = [logging.getLogger(n) for n in sorted({*names, *_DASK_LOGGERS})]
+    saved = [(lg, lg.level) for lg in loggers]
+    for lg in loggers:
+        lg.setLevel(logging.CRITICAL)
+    return saved
+
+
+@contextmanager
+def _quiet_dask() -> Iterator[None]:
+    saved = quiet_dask_loggers()
+    try:
+        yield
+    finally:
+        for lg, level in saved:
+            lg.setLevel(level)
+
+
+@contextmanager
+def _no_unraisable() -> Iterator[None]:
+    """A half-built ``distributed.Client`` collected here prints nothing (its ``__del__`` may fail)."""
+    import gc
+
+    hook = sys.unraisablehook
+    sys.unraisablehook = lambda unraisable: None
+    try:
+        gc.collect()
+        yield
+        gc.collect()
+    finally:
+        sys.unraisablehook = hook
+
+
+#: Seconds a sweep waits on a scheduler with no workers before saying so (and then waiting on).
+WAIT_NOTICE = 10.0
+
+
 @dataclass(frozen=True)
 class DaskExecutor:
     """Chunks on an existing Dask distributed cluster (needs ``dask[distributed]``: the extra
@@ -163,25 +229,30 @@ class DaskExecutor:
     timeout : float, default 5
         Seconds to reach it before giving up with an error.
 
-    A worker lost mid-sweep costs only its chunks, which the scheduler runs again elsewhere.
+    A worker lost mid-sweep costs only its chunks, which the scheduler runs again elsewhere; the
+    scheduler lost is an error (the rows written so far are kept). :meth:`check` connects (the client
+    is kept for :meth:`map`, and closed by it or by :meth:`release`).
     """
 
     address: str
     timeout: float = 5.0
+    _state: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def describe(self, chunks: int | None = None) -> str:
         return f"dask scheduler {self.address}"
 
     def check(self) -> None:
-        """Refuse, before any file is written, a scheduler that cannot be reached.
+        """Refuse, before any file is written, a scheduler that cannot be reached or does not answer as
+        one: the client is connected here, in at most ``timeout + 2`` seconds.
 
         Raises
         ------
         PurcellError
-            ``dask.distributed`` is not installed, the address is not ``tcp://HOST:PORT``, or nothing
-            answers there within ``timeout`` seconds.
+            ``dask.distributed`` is not installed, the address is not ``tcp://HOST:PORT``, or no Dask
+            scheduler answers there within ``timeout`` seconds.
         """
-        self._probe()
+        if self._state.get("client") is None:
+            self._state["client"] = self._connect()
 
     def _probe(self):
         try:
@@ -204,24 +275,101 @@ class DaskExecutor:
         return distributed
 
     def _connect(self):
+        """A client of the scheduler, made in a thread of its own so that a listener that is no Dask
+        scheduler (one that never answers, or answers garbage) cannot hang or crash the sweep."""
+        import threading
+
         distributed = self._probe()
-        try:
-            return distributed.Client(self.address, timeout=self.timeout, set_as_default=False)
-        except (OSError, TimeoutError, ValueError) as e:
-            raise DataError(f"cannot connect to the Dask scheduler at {self.address!r}: {e}") from None
+        box: dict = {}
+        lock = threading.Lock()
+
+        def connect() -> None:
+            try:
+                client = distributed.Client(self.address, timeout=self.timeout, set_as_default=False)
+            except BaseException as e:  # noqa: BLE001 - anything at all: reported as no scheduler
+                box["error"] = e
+                return
+            with lock:
+                late = box.setdefault("client", client) is not client or box.get("gave_up")
+            if late:  # the sweep gave up meanwhile
+                try:
+                    client.close(timeout=1)
+                except BaseException:  # noqa: BLE001
+                    pass
+
+        thread = threading.Thread(target=connect, name="purcell-dask-connect", daemon=True)
+        with _quiet_dask(), _no_unraisable():  # a half-built client collected here prints nothing
+            thread.start()
+            thread.join(self.timeout + 2)
+        with lock:
+            client = box.get("client")
+            if client is None:
+                box["gave_up"] = True
+        if client is None:
+            error = box.get("error")
+            first = str(error).strip().splitlines()[0] if error is not None and str(error).strip() else ""
+            why = f" ({type(error).__name__}: {first})" if first else ""
+            raise DataError(
+                f"no Dask scheduler answered at {self.address!r} within {self.timeout + 2:g} s{why}: is it "
+                "a Dask scheduler's address (`dask scheduler` prints it)?"
+            ) from None
+        return client
+
+    def release(self) -> None:
+        """Close the client that :meth:`check` connected, if :meth:`map` did not."""
+        client = self._state.pop("client", None)
+        if client is not None:
+            with _no_unraisable():
+                try:
+                    client.close(timeout=self.timeout)
+                except BaseException:  # noqa: BLE001 - a scheduler gone: nothing left to close
+                    pass
+
+    def lost(self, error: BaseException | None = None) -> DataError:
+        first = str(error).strip().splitlines()[0] if error is not None and str(error).strip() else ""
+        why = f" ({type(error).__name__}{': ' + first if first else ''})" if error is not None else ""
+        return DataError(
+            f"the Dask scheduler at {self.address!r} was lost mid-sweep{why}: the rows written so far are "
+            "kept; run the same sweep again to resume"
+        )
 
     def map(self, tasks: Iterator[ChunkTask], count: int) -> Iterator[ChunkResult]:
         """:func:`compute_chunk` of each of ``tasks`` on the cluster, yielded as they finish."""
         if count == 0:
+            self.release()
             return
+        with _quiet_dask():
+            yield from self._map(tasks)
+
+    def _map(self, tasks: Iterator[ChunkTask]) -> Iterator[ChunkResult]:
+        import time
+
         import distributed
 
-        client = self._connect()
+        self.check()
+        client = self._state["client"]
         token = uuid.uuid4().hex
-        pending = distributed.as_completed(loop=client.loop)
+        pending = None
         try:
-            threads = sum(client.nthreads().values()) or 1
-            window = max(4, 3 * threads)
+            try:
+                pending = distributed.as_completed(loop=client.loop)
+                threads = sum(client.nthreads().values())
+                if not threads:  # say so once, then wait on: workers may be on their way
+                    end = time.monotonic() + WAIT_NOTICE
+                    while not threads and time.monotonic() < end:
+                        time.sleep(0.25)
+                        threads = sum(client.nthreads().values())
+                    if not threads:
+                        print(
+                            f"purcell: waiting for Dask workers at {self.address} (the scheduler has none)",
+                            file=sys.stderr,
+                            flush=True,
+                        )
+            except PurcellError:
+                raise
+            except Exception as e:
+                raise self.lost(e) from None
+            window = max(4, 3 * (threads or 1))
             it = iter(tasks)
 
             def submit() -> bool:
@@ -229,24 +377,58 @@ class DaskExecutor:
                 if task is None:
                     return False
                 key = f"purcell-sweep-{token}-{task.chunk}"
-                pending.add(client.submit(compute_chunk, task, key=key, pure=False, retries=2))
+                try:
+                    future = client.submit(compute_chunk, task, key=key, pure=False, retries=2)
+                except Exception as e:
+                    raise self.lost(e) from None
+                pending.add(future)
                 return True
 
             for _ in range(window):
                 if not submit():
                     break
-            for future in pending:
-                result = future.result()
-                future.release()
+            done = iter(pending)
+            while True:
+                try:
+                    future = next(done, None)
+                    if future is None:
+                        break
+                    result = future.result()
+                    future.release()
+                except PurcellError:
+                    raise  # the chunk's own error, raised in the worker
+                except Exception as e:
+                    if _is_lost(e) or client.status not in ("running", "connecting"):
+                        raise self.lost(e) from None
+                    raise
                 yield result
                 submit()
         finally:
-            try:
-                futures = list(pending.futures)
-                if futures:
-                    client.cancel(futures)
-            finally:
-                client.close(timeout=self.timeout)
+            self._state.pop("client", None)
+            with _no_unraisable():
+                try:
+                    futures = list(pending.futures) if pending is not None else []
+                    if futures and client.status == "running":
+                        client.cancel(futures)
+                except Exception:  # noqa: BLE001 - a scheduler gone: nothing to cancel
+                    pass
+                finally:
+                    try:
+                        client.close(timeout=self.timeout)
+                    except Exception:  # noqa: BLE001
+                        pass
+
+
+def _is_lost(error: BaseException) -> bool:
+    """Whether ``error`` says the connection to the scheduler is gone (a closed comm, a future
+    cancelled because the client lost its scheduler, a timeout)."""
+    import asyncio
+    import concurrent.futures
+
+    if isinstance(error, OSError | TimeoutError | asyncio.CancelledError | concurrent.futures.CancelledError):
+        return True
+    name = type(error).__name__
+    return name in ("CommClosedError", "FutureCancelledError", "CancelledError", "StreamClosedError")
 
 
 def _host_port(address: str) -> tuple[str, int]:

@@ -307,7 +307,7 @@ class SweepSpec:
 
     def __post_init__(self) -> None:
         from .. import _batch
-        from .._budget import check_integration
+        from .._budget import MAX_SWEEP_PIECES, check_integration
         from .._motion import FIRST_NODES
 
         if not isinstance(self.swimmer, Swimmer):
@@ -342,6 +342,13 @@ class SweepSpec:
             )
         _batch.GaitBatch.from_paths([self.gait])  # edges and Fourier arcs only
         check_integration(self.gait, FIRST_NODES)
+        work = self.points * len(self.gait.pieces)
+        if work > MAX_SWEEP_PIECES:
+            raise DataError(
+                f"the sweep would integrate {work:,} pieces ({self.points:,} grid points x "
+                f"{len(self.gait.pieces):,} pieces of the gait), more than {MAX_SWEEP_PIECES:,} "
+                "(docs/limits.md): fewer grid points, or a gait of fewer vertices or harmonics"
+            )
         if self.gait_record is None:
             object.__setattr__(self, "gait_record", gait_to_dict(self.gait))
         self._check_corners()
@@ -473,7 +480,8 @@ def differences(stored: object, current: object, where: tuple[str, ...] = ()) ->
         for key in list(current) + [k for k in stored if k not in current]:
             if key not in stored or key not in current:
                 out.append(
-                    f"{'.'.join(where + (key,))} ({'missing there' if key not in stored else 'missing here'})"
+                    f"{'.'.join(where + (key,))} "
+                    f"({'not in the sidecar' if key not in stored else 'only in the sidecar'})"
                 )
             else:
                 out += differences(stored[key], current[key], where + (key,))
@@ -483,7 +491,7 @@ def differences(stored: object, current: object, where: tuple[str, ...] = ()) ->
         or type(stored) is not type(current)
         and not (isinstance(stored, int | float) and isinstance(current, int | float))
     ):
-        name = ".".join(where) or "the description"
+        name = ".".join(where) or "its whole content"
         return [f"{name} (there {_short(stored)}, here {_short(current)})"]
     return []
 

@@ -117,6 +117,43 @@ def run_sweep(
             'process pool must call it under `if __name__ == "__main__":` (the workers import the '
             "script again), or use LocalExecutor(1)"
         )
+    if isinstance(executor, DaskExecutor):
+        from ._executors import _quiet_dask
+
+        with _quiet_dask():  # distributed's logs and tracebacks: the sweep says what failed in one line
+            try:
+                store, found = _run(spec, out, executor, progress)
+            finally:
+                executor.release()
+    else:
+        store, found = _run(spec, out, executor, progress)
+    written, not_converged, largest, others, rewritten, todo = found
+    for name, message in others:
+        category = RuntimeWarning if name == "RuntimeWarning" else PurcellWarning
+        warnings.warn(message, category, stacklevel=2)
+    if not_converged:
+        warnings.warn(
+            f"{not_converged:,} of the {store.written:,} rows computed did not reach the tolerance "
+            f"{spec.tol:g} (largest error estimate {largest:.2g}): see their error_estimate",
+            AccuracyWarning,
+            stacklevel=2,
+        )
+    return SweepResult(
+        Path(out),
+        sidecar_path(out),
+        int(store.found + store.written),
+        store.written,
+        store.found,
+        spec.points,
+        spec.chunks,
+        rewritten,
+        not_converged,
+        largest if math.isfinite(largest) else float("inf"),
+        executor.describe(todo),
+    )
+
+
+def _run(spec, out, executor, progress):
     executor.check()  # e.g. an unreachable scheduler, before any file is written
     store = SweepStore.open(out, spec)
     if spec.backend == "numba" and isinstance(executor, LocalExecutor):
@@ -150,26 +187,4 @@ def run_sweep(
         rewritten = store.finish()
     finally:
         store.close()
-    for name, message in others:
-        category = RuntimeWarning if name == "RuntimeWarning" else PurcellWarning
-        warnings.warn(message, category, stacklevel=2)
-    if not_converged:
-        warnings.warn(
-            f"{not_converged:,} of the {store.written:,} rows computed did not reach the tolerance "
-            f"{spec.tol:g} (largest error estimate {largest:.2g}): see their error_estimate",
-            AccuracyWarning,
-            stacklevel=2,
-        )
-    return SweepResult(
-        Path(out),
-        sidecar_path(out),
-        int(store.found + store.written),
-        store.written,
-        store.found,
-        spec.points,
-        spec.chunks,
-        rewritten,
-        not_converged,
-        largest if math.isfinite(largest) else float("inf"),
-        executor.describe(todo),
-    )
+    return store, (store.written, not_converged, largest, others, rewritten, todo)

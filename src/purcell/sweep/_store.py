@@ -12,6 +12,7 @@ finished out of order.
 
 from __future__ import annotations
 
+import errno
 import json
 import os
 from collections.abc import Iterator
@@ -68,6 +69,10 @@ class SweepStore:
     def open(cls, out: str | Path, spec: SweepSpec) -> SweepStore:
         """Create the sweep's files, or check and resume an existing pair.
 
+        The CSV file is opened (created if need be) and locked first, and everything else is done under
+        the lock: two sweeps started at once on one new file cannot both write it. A complete file of
+        this sweep in index order is only read (it opens on a read-only file system).
+
         Raises
         ------
         DataError
@@ -76,45 +81,25 @@ class SweepStore:
         """
         path = Path(out)
         side = sidecar_path(out)
-        description = spec.description()
-        current = json.loads(json.dumps(description))
-        exists = path.exists() and path.stat().st_size > 0
-        if side.exists():
+        for _ in range(100):  # the file replaced between opening and locking it: open it again
+            fd, writable = _open(path)
             try:
-                stored = json.loads(side.read_text(encoding="utf-8"))
-            except (OSError, UnicodeDecodeError, ValueError) as e:
-                raise DataError(f"cannot read {str(side)!r} as a sweep description: {e}") from None
-            diff = differences(stored, current)
-            if diff and exists:
-                more = f", and {len(diff) - 3} more" if len(diff) > 3 else ""
-                raise DataError(
-                    f"{str(path)!r} holds another sweep: its {'; '.join(diff[:3])}{more} differ "
-                    f"(described in {str(side)!r}); give another --out, or remove both files to start again"
-                )
-            if diff:  # a description without its rows: nothing to keep
-                _write_json(side, description)
-        else:
-            if exists:
-                raise DataError(
-                    f"{str(path)!r} exists but is no sweep of purcell's (there is no {side.name!r} beside "
-                    "it): give another --out, or remove the file"
-                )
-            _write_json(side, description)
-        if not exists:
-            write_atomically(path, lambda f: f.write(_HEADER))
-        try:
-            fd = os.open(path, os.O_RDWR | os.O_APPEND)
-        except OSError as e:
-            raise DataError(f"cannot write {str(path)!r}: {e.strerror}") from None
-        try:
-            _lock(fd, path)
-            done, runs, end = _scan(fd, path, spec.points)
-            if end != os.fstat(fd).st_size:  # a partial last line: cut off before appending
-                os.ftruncate(fd, end)
-        except BaseException:
-            os.close(fd)
-            raise
-        return cls(path, spec, done, runs, fd)
+                _lock(fd, path)
+                try:
+                    same = os.path.samestat(os.fstat(fd), os.stat(path))
+                except FileNotFoundError:
+                    same = False
+                if not same:
+                    os.close(fd)
+                    continue
+                done, runs, end = _prepare(fd, writable, path, side, spec)
+            except BaseException:
+                os.close(fd)
+                raise
+            return cls(path, spec, done, runs, fd)
+        raise DataError(
+            f"{str(path)!r} keeps being replaced while it is opened: is another program writing it?"
+        )
 
     # ---- writing --------------------------------------------------------------------------------
 
@@ -149,9 +134,7 @@ class SweepStore:
         with _signals_deferred():  # a signal waits for the chunk's rows to be written whole
             begin = os.lseek(self._fd, 0, os.SEEK_END)
             try:
-                view = memoryview(data)
-                while view:
-                    view = view[os.write(self._fd, view) :]
+                _write_all(self._fd, data)
                 os.fsync(self._fd)
             except OSError as e:
                 raise DataError(
@@ -205,13 +188,98 @@ class SweepStore:
                     f.write(block)
                     left -= len(block)
 
-        write_atomically(self.path, copy)
+        try:
+            write_atomically(self.path, copy)
+        except DataError as e:
+            raise DataError(
+                f"{e}: every row of the sweep is in {str(self.path)!r}, but not in index order (the file "
+                "is kept as it is); free some space and run the same sweep again to put it in order"
+            ) from None
         return True
 
     def close(self) -> None:
         if self._fd >= 0:
             os.close(self._fd)
             self._fd = -1
+
+
+def _open(path: Path) -> tuple[int, bool]:
+    """The CSV file open for appending (created if missing), or, where it cannot be written (a read-only
+    file system or file), open for reading: a complete file needs nothing written."""
+    try:
+        return os.open(path, os.O_RDWR | os.O_CREAT | os.O_APPEND, 0o666), True
+    except OSError as e:
+        if e.errno in (errno.EROFS, errno.EACCES, errno.EPERM) and path.is_file():
+            try:
+                return os.open(path, os.O_RDONLY), False
+            except OSError:
+                pass
+        raise DataError(f"cannot write {str(path)!r}: {e.strerror or e}") from None
+
+
+def _prepare(fd: int, writable: bool, path: Path, side: Path, spec: SweepSpec):
+    """Under the lock: start a new file (an empty one, or one cut within its header), or check the
+    sidecar of an existing one and scan its rows."""
+    description = spec.description()
+    size = os.fstat(fd).st_size
+    head = os.pread(fd, len(_HEADER), 0) if size < len(_HEADER) else b""
+    if size < len(_HEADER) and _HEADER.startswith(head):  # new, or a crash while writing the header
+        if not writable:
+            raise DataError(f"cannot write {str(path)!r}: it is read-only")
+        _write_json(side, description)
+        try:
+            os.ftruncate(fd, 0)
+            _write_all(fd, _HEADER)
+            os.fsync(fd)
+        except OSError as e:
+            raise DataError(f"cannot write {str(path)!r}: {e.strerror or e}") from None
+        return np.zeros(spec.points, dtype=bool), [], len(_HEADER)
+    if not side.exists():
+        raise DataError(
+            f"{str(path)!r} exists but is no sweep of purcell's (there is no {side.name!r} beside "
+            "it): give another --out, or remove the file"
+        )
+    stored = _read_json(side)
+    diff = differences(stored, json.loads(json.dumps(description)))
+    if diff:
+        more = f", and {len(diff) - 3} more" if len(diff) > 3 else ""
+        raise DataError(
+            f"{str(path)!r} holds another sweep: its description {str(side)!r} differs from this sweep in: "
+            f"{'; '.join(diff[:3])}{more}; give another --out, or remove both files to start again"
+        )
+    done, runs, end = _scan(fd, path, spec)
+    if end != size:  # a partial last line: cut off before appending
+        if not writable:
+            raise DataError(f"cannot write {str(path)!r} (to cut off its partial last line): it is read-only")
+        os.ftruncate(fd, end)
+    if not writable and not (done.all() and all(a.last < b.first for a, b in zip(runs, runs[1:]))):
+        raise DataError(f"cannot write {str(path)!r} (to add its missing rows): it is read-only")
+    return done, runs, end
+
+
+def _write_all(fd: int, data: bytes) -> None:
+    view = memoryview(data)
+    while view:
+        view = view[os.write(fd, view) :]
+
+
+_MAX_SIDECAR = 1 << 20
+
+
+def _read_json(side: Path) -> object:
+    try:
+        with open(side, "rb") as f:
+            data = f.read(_MAX_SIDECAR + 1)
+    except OSError as e:
+        raise DataError(f"cannot read {str(side)!r} as a sweep description: {e.strerror or e}") from None
+    if len(data) > _MAX_SIDECAR:
+        raise DataError(f"{str(side)!r} is not a sweep description: larger than 1 MiB")
+    try:
+        return json.loads(data.decode("utf-8"))
+    except (UnicodeDecodeError, ValueError) as e:
+        raise DataError(f"cannot read {str(side)!r} as a sweep description: {e}") from None
+    except RecursionError:
+        raise DataError(f"cannot read {str(side)!r} as a sweep description: nested too deeply") from None
 
 
 def _write_json(path: Path, description: dict) -> None:
@@ -234,11 +302,20 @@ def _lock(fd: int, path: Path) -> None:
         pass  # a file system without locks
 
 
-def _scan(fd: int, path: Path, points: int) -> tuple[np.ndarray, list[_Run], int]:
-    """The rows of the file: which indices are there, their runs, and where the last whole line ends."""
+def _scan(fd: int, path: Path, spec: SweepSpec) -> tuple[np.ndarray, list[_Run], int]:
+    """The rows of the file: which indices are there, their runs, and where the last whole line ends.
+
+    Each row must be one this sweep writes: its labels (``drag`` to ``amplitude``) the very text it
+    writes for that index, its numbers numbers.
+    """
+    points = spec.points
     done = np.zeros(points, dtype=bool)
     runs: list[_Run] = []
     ncols = len(COLUMNS)
+    count = spec.amplitudes.count
+    amplitudes: list[bytes] | None = None
+    labels = _Labels(spec)
+    block_of, prefix = -1, b""
     with os.fdopen(os.dup(fd), "rb") as f:
         f.seek(0)
         header = f.readline()
@@ -257,14 +334,37 @@ def _scan(fd: int, path: Path, points: int) -> tuple[np.ndarray, list[_Run], int
             if not line.endswith(b"\n"):
                 break  # the partial last line of an interrupted write
             fields = line.split(b",")
+            why = ""
             try:
-                index = int(fields[0])
+                index = int(fields[0]) if fields[0].isdigit() else -1
             except ValueError:
                 index = -1
-            if len(fields) != ncols or not 0 <= index < points:
+            if len(fields) != ncols:
+                why = f"{len(fields)} fields, not {ncols}"
+            elif not 0 <= index < points:
+                why = f"no index 0 to {points - 1}"
+            else:
+                block, a = divmod(index, count)
+                if block != block_of:
+                    block_of, prefix = block, labels.prefix(block)
+                if amplitudes is None:
+                    amplitudes = [repr(v).encode() for v in spec.amplitudes.values().tolist()]
+                if len(fields[4]) != len(amplitudes[a]) or not line.startswith(
+                    prefix + amplitudes[a], len(fields[0]) + 1
+                ):
+                    why = "its drag, ratios or amplitude are not this sweep's at its index"
+                else:
+                    try:
+                        float(fields[5]), float(fields[6]), float(fields[7])
+                        float(fields[8]), float(fields[9]), float(fields[10])
+                        if not fields[11][:-1].isdigit():
+                            raise ValueError
+                    except ValueError:
+                        why = "a value that is not a number"
+            if why:
                 raise DataError(
-                    f"line {number} of {str(path)!r} is not a row of this sweep ({line[:60]!r}): the file "
-                    "was edited? give another --out"
+                    f"line {number} of {str(path)!r} is not a row of this sweep ({why}: {line[:60]!r}): the "
+                    "file was edited? give another --out"
                 )
             if done[index]:
                 raise DataError(f"line {number} of {str(path)!r} repeats the row of index {index}")
@@ -277,3 +377,27 @@ def _scan(fd: int, path: Path, points: int) -> tuple[np.ndarray, list[_Run], int
             offset += len(line)
             end = offset
     return done, runs, end
+
+
+class _Labels:
+    """The text of ``drag,l1_over_l0,l2_over_l0,`` that the sweep writes for each block (swimmer) of its
+    grid: the values of :meth:`SweepSpec.swimmer_at`, as :meth:`SweepStore.append` writes them."""
+
+    def __init__(self, spec: SweepSpec) -> None:
+        self.spec = spec
+        r = spec.ratios
+        self.v1 = None if r.l1 is None else r.l1.values().tolist()
+        self.v2 = None if (r.symmetric or r.l2 is None) else r.l2.values().tolist()
+
+    def prefix(self, block: int) -> bytes:
+        spec = self.spec
+        d, j = divmod(block, spec.ratios.count)
+        l0, l1, l2 = spec.swimmer.link_lengths
+        if spec.ratios.symmetric:
+            r1 = r2 = self.v1[j]
+        else:
+            n2 = 1 if self.v2 is None else len(self.v2)
+            i1, i2 = divmod(j, n2)
+            r1 = l1 / l0 if self.v1 is None else self.v1[i1]
+            r2 = l2 / l0 if self.v2 is None else self.v2[i2]
+        return f"{spec.drag[d]},{r1!r},{r2!r},".encode()
