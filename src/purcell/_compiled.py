@@ -198,5 +198,9 @@ def _run(part, model, settings, levels, motion, error, nodes) -> None:
     if len(part) < SERIAL_BELOW:  # a few gaits: on this thread, one call each
         for g in range(len(part)):
             one(g, *args)
-    else:
-        parallel(*args)
+    else:  # handed out four gaits at a time as threads come free: gaits differ in cost, and a sweep's
+        # costly ones sit together (at large amplitudes), which equal halves would give to one thread
+        import numba
+
+        with numba.parallel_chunksize(4):
+            parallel(*args)

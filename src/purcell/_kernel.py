@@ -238,6 +238,7 @@ def one_gait(g, table, model, chebyshev, settings, out):
 
 @njit(cache=True, parallel=True, nogil=True)
 def motions(table, model, chebyshev, settings, out):
-    """:func:`one_gait` of every gait of the batch, in parallel."""
+    """:func:`one_gait` of every gait of the batch, in parallel (see ``purcell._compiled._run`` for
+    how the gaits are handed out)."""
     for g in prange(table[0].size - 1):
         one_gait(g, table, model, chebyshev, settings, out)
