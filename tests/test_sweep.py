@@ -380,18 +380,31 @@ def test_an_unreachable_scheduler_is_a_clear_error_within_seconds(capsys, tmp_pa
 # ---- a million rows ------------------------------------------------------------------------------
 
 
+_PEAK = (
+    "import atexit, sys\n"
+    "def peak():\n"
+    "    for line in open('/proc/self/status'):\n"
+    "        if line.startswith('VmHWM:'):\n"
+    "            print('peak_kb', line.split()[1], file=sys.stderr)\n"
+    "atexit.register(peak)\n"
+    "from purcell.cli import main\n"
+    "sys.exit(main(sys.argv[1:]))\n"
+)
+
+
 @pytest.mark.slow
 def test_a_million_points_in_bounded_memory(tmp_path):
-    import resource
-
+    """The sweep's own peak (VmHWM of its process: getrusage would count the test process it was
+    forked from) stays far below 500 MB for 10^6 points."""
     out = tmp_path / "big.csv"
-    process = _sweep_process(
-        "--amplitudes", "1:180:10000", "--ratios", "0.5:1.5:100", "--out", str(out), "--json", backend=None
+    argv = ["sweep", "--amplitudes", "1:180:10000", "--ratios", "0.5:1.5:100", "--out", str(out), "--json"]
+    env = {k: v for k, v in os.environ.items() if k != "PURCELL_BACKEND"}
+    done = subprocess.run(
+        [sys.executable, "-c", _PEAK, *argv], env=env, capture_output=True, text=True, timeout=900
     )
-    stdout, err = process.communicate(timeout=900)
-    assert process.returncode == 0, err
-    assert json.loads(stdout)["results"]["rows"] == 10**6
-    peak_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout)["results"]["rows"] == 10**6
+    peak_mb = int(done.stderr.split("peak_kb")[-1].split()[0]) / 1024
     assert peak_mb < 300, peak_mb
     with out.open() as f:
         next(f)
@@ -575,6 +588,8 @@ def test_rows_that_are_not_this_sweeps_are_refused(tmp_path):
         "amplitude": ",".join([*row[:4], repr(float(row[4]) + 1e-12), *row[5:]]),
         "a number": ",".join([*row[:5], "x", *row[6:]]),
         "nodes": ",".join([*row[:11], "17.5\n"]),
+        "nan": ",".join([*row[:5], "nan", *row[6:]]),
+        "inf": ",".join([*row[:10], "inf", row[11]]),
     }
     for what, line in edits.items():
         out.write_text("".join([*lines[:4], line, *lines[5:]]))
@@ -668,3 +683,35 @@ def test_the_work_of_a_whole_sweep_is_bounded_before_it_starts(monkeypatch):
     ):
         SweepSpec(pc.PAPER, pc.gait_preset(1, 1.0), Range(0.1, 1.0, 30))
     assert SweepSpec(pc.PAPER, pc.gait_preset(1, 1.0), Range(0.1, 1.0, 25)).points == 25  # 100: at the limit
+
+
+def test_a_script_without_the_main_guard_is_told_to_add_it(tmp_path):
+    """The pool's workers import the script again ('spawn'): the sweep says what the script needs."""
+    script = tmp_path / "unguarded.py"
+    script.write_text(
+        "import math, purcell as pc\n"
+        "from purcell.sweep import LocalExecutor, Range, SweepSpec, run_sweep\n"
+        "spec = SweepSpec(pc.PAPER, pc.gait_preset(1, 1.0), Range(0.2, 1.0, 6),\n"
+        "                 chunk_size=2, backend='numpy')\n"
+        f"run_sweep(spec, {str(tmp_path / 's.csv')!r}, executor=LocalExecutor(2))\n"
+    )
+    done = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=120)
+    assert done.returncode != 0
+    assert 'if __name__ == "__main__":' in done.stderr or "if __name__ == '__main__':" in done.stderr
+
+
+def _sweep_in_a_child(out: str) -> None:
+    spec = SweepSpec(pc.PAPER, pc.gait_preset(1, 1.0), Range(0.2, 1.0, 6), chunk_size=2, backend="numpy")
+    run_sweep(spec, out, executor=LocalExecutor(1))
+
+
+def test_a_sweep_in_a_process_of_ones_own_runs_in_that_process(tmp_path):
+    import multiprocessing
+
+    child = multiprocessing.get_context("spawn").Process(
+        target=_sweep_in_a_child, args=(str(tmp_path / "c.csv"),)
+    )
+    child.start()
+    child.join(120)
+    assert child.exitcode == 0
+    assert len((tmp_path / "c.csv").read_text().splitlines()) == 7

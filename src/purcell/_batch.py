@@ -191,6 +191,8 @@ class GaitBatch:
     @classmethod
     def concatenate(cls, batches: Sequence[GaitBatch]) -> GaitBatch:
         """The gaits of ``batches``, one after the other (all of one number of joints)."""
+        if isinstance(batches, GaitBatch):
+            raise GaitError("concatenate takes a list of GaitBatch tables, got one GaitBatch")
         batches = list(batches)
         if not batches:
             raise GaitError("a batch needs at least one gait")

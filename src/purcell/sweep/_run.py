@@ -110,12 +110,14 @@ def run_sweep(
     """
     executor = LocalExecutor() if executor is None else executor
     import multiprocessing
+    import os
 
-    if multiprocessing.parent_process() is not None and isinstance(executor, LocalExecutor):
+    pool = isinstance(executor, LocalExecutor) and (executor.workers or os.cpu_count() or 1) > 1
+    if pool and multiprocessing.current_process().name != "MainProcess":
         raise PurcellError(
-            "run_sweep was called while a worker process started: a script that runs a sweep on a "
-            'process pool must call it under `if __name__ == "__main__":` (the workers import the '
-            "script again), or use LocalExecutor(1)"
+            "run_sweep with a process pool was called in a child process: a script that runs a sweep "
+            'on a pool must call it under `if __name__ == "__main__":` (the pool\'s workers import the '
+            "script again); inside a process of your own, use LocalExecutor(1)"
         )
     if isinstance(executor, DaskExecutor):
         from ._executors import _quiet_dask

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import errno
 import json
+import math
 import os
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -355,12 +356,13 @@ def _scan(fd: int, path: Path, spec: SweepSpec) -> tuple[np.ndarray, list[_Run],
                     why = "its drag, ratios or amplitude are not this sweep's at its index"
                 else:
                     try:
-                        float(fields[5]), float(fields[6]), float(fields[7])
-                        float(fields[8]), float(fields[9]), float(fields[10])
-                        if not fields[11][:-1].isdigit():
-                            raise ValueError
+                        values = [float(fields[k]) for k in range(5, 11)]
                     except ValueError:
-                        why = "a value that is not a number"
+                        values = None
+                    if values is None or not all(map(math.isfinite, values)):
+                        why = "x, y, theta, x_over_l0, y_over_l0 or error_estimate is not a finite number"
+                    elif not fields[11][:-1].isdigit():
+                        why = "nodes_per_piece is not a whole number"
             if why:
                 raise DataError(
                     f"line {number} of {str(path)!r} is not a row of this sweep ({why}: {line[:60]!r}): the "
