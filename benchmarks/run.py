@@ -183,6 +183,27 @@ def _purcell_calls(quiet_warnings: list):
 # ---- the sections ----------------------------------------------------------------------------------
 
 
+def _backend_rows(rep, per, ratio, errors, runs, one_thread_note: str, ivp_label: str) -> None:
+    """The four rows each throughput section prints: numba on its threads and on one, numpy, solve_ivp."""
+    threads, repeats_text, repeat = runs
+    rep.row(
+        f"numba, {threads} threads ({repeats_text})",
+        us(per["numba"]) + "/gait",
+        f"{ratio['numba']:,.0f}x  err {errors['numba']:.1e}",
+    )
+    rep.row(
+        f"numba, 1 thread ({repeat} repeats)",
+        us(per["numba_1thread"]) + "/gait",
+        f"{ratio['numba_1thread']:,.0f}x  {one_thread_note}",
+    )
+    rep.row(
+        f"numpy ({max(1, repeat // 3)} repeats)",
+        us(per["numpy"]) + "/gait",
+        f"{ratio['numpy']:,.0f}x  err {errors['numpy']:.1e}",
+    )
+    rep.row(ivp_label, ms(per["solve_ivp"]) + "/gait", f"1x  err {errors['solve_ivp']:.1e}")
+
+
 def section_a(rep: Report, quick: bool) -> None:
     rep.section("a", "amplitude_sweep: 2000 square-gait amplitudes 1-90 deg on paper, vs solve_ivp")
     numba, threads = _numba_threads()
@@ -232,25 +253,14 @@ def section_a(rep: Report, quick: bool) -> None:
         max_error_l0=errors,
         accuracy_warnings=caught,
     )
-    rep.row(
-        f"numba, {threads} threads ({repeat} repeats of 2000)",
-        us(per["numba"]) + "/gait",
-        f"{ratio['numba']:,.0f}x  err {errors['numba']:.1e}",
-    )
-    rep.row(
-        f"numba, 1 thread ({repeat} repeats)",
-        us(per["numba_1thread"]) + "/gait",
-        f"{ratio['numba_1thread']:,.0f}x  err {errors['numba_1thread']:.1e}  (per core)",
-    )
-    rep.row(
-        f"numpy ({max(1, repeat // 3)} repeats)",
-        us(per["numpy"]) + "/gait",
-        f"{ratio['numpy']:,.0f}x  err {errors['numpy']:.1e}",
-    )
-    rep.row(
+    _backend_rows(
+        rep,
+        per,
+        ratio,
+        errors,
+        (threads, f"{repeat} repeats of 2000", repeat),
+        f"err {errors['numba_1thread']:.1e}  (per core)",
         f"solve_ivp DOP853 rtol 1e-10 ({subset.size} of 2000, {ivp_repeat} repeats)",
-        ms(per["solve_ivp"]) + "/gait",
-        f"1x  err {errors['solve_ivp']:.1e}",
     )
     rep.row(
         "reference check: purcell tol 1e-14 vs solve_ivp rtol 1e-13",
@@ -550,25 +560,14 @@ def section_e(rep: Report, quick: bool) -> None:
         max_abs_phi_bound=float(np.max(np.abs(mean) + np.abs(cos).sum(-1) + np.abs(sin).sum(-1))),
         accuracy_warnings=caught,
     )
-    rep.row(
-        f"numba, {threads} threads ({repeat} repeats)",
-        us(per["numba"]) + "/gait",
-        f"{ratio['numba']:,.0f}x  err {errs['numba']:.1e}",
-    )
-    rep.row(
-        f"numba, 1 thread ({repeat} repeats)",
-        us(per["numba_1thread"]) + "/gait",
-        f"{ratio['numba_1thread']:,.0f}x  ({evaluations / t_one / 1e6:,.2f} M evaluations/s)",
-    )
-    rep.row(
-        f"numpy ({max(1, repeat // 3)} repeats)",
-        us(per["numpy"]) + "/gait",
-        f"{ratio['numpy']:,.0f}x  err {errs['numpy']:.1e}",
-    )
-    rep.row(
+    _backend_rows(
+        rep,
+        per,
+        ratio,
+        errs,
+        (threads, f"{repeat} repeats", repeat),
+        f"({evaluations / t_one / 1e6:,.2f} M evaluations/s)",
         f"solve_ivp DOP853 rtol 1e-10, whole loop ({idx.size} gaits, {ivp_repeat} repeats)",
-        ms(per["solve_ivp"]) + "/gait",
-        f"1x  err {errs['solve_ivp']:.1e}",
     )
     rep.row(
         "reference check: purcell tol 1e-14 vs solve_ivp rtol 1e-13",
