@@ -1,14 +1,15 @@
 """The compiled kernel: the integrator of :mod:`purcell._batch`, one gait per thread (numba).
 
 Same algorithm, same nodes, same closed-form Cholesky solve as the numpy backend, so both agree to
-rounding (the tests hold them to 1e-13 of the largest component). Per node it evaluates the body
-velocity ``xi = -K^(-1) (B phidot)`` directly: ``B`` is never formed, only its product with the shape
-rate, and the bodies' terms are accumulated in scalars. Fourier series are summed by the
+rounding (the tests hold them to 1e-13 of ``l0``). It evaluates the body velocity
+``xi = -K^(-1) (B phidot)`` directly: ``B`` is never formed, only its product with the shape rate,
+and the bodies' terms are summed for all the nodes of a piece at once, the loops over the nodes
+innermost (vector instructions). Fourier series are summed by the
 angle-addition recurrence ``cos((k + 1) t) = cos(k t) cos t - sin(k t) sin t`` (and the same for the
 sine), so one cosine and one sine per node whatever the number of harmonics.
 
 Compiled on first use and cached on disk (numba's ``cache=True``: beside this file, or in the user's
-cache directory where that is read-only), so later processes load it in well under a second.
+cache directory where that is read-only), so later processes load it in about half a second.
 """
 
 from __future__ import annotations
@@ -53,8 +54,8 @@ _ready = False
 def prepare() -> None:
     """Compile the kernel (or load it from the disk cache) now, saying so if that takes long.
 
-    The first use on a machine compiles for about 10-20 s; the code is then cached on disk and later
-    processes load it in about a second. A process pool calls this before it starts its workers, so
+    The first use on a machine compiles for 10-25 s; the code is then cached on disk and later
+    processes load it in about half a second. A process pool calls this before it starts its workers, so
     that they all load the one compiled copy instead of each compiling its own.
     """
     global _ready
@@ -69,7 +70,7 @@ def prepare() -> None:
     notice = threading.Timer(
         COMPILE_NOTICE_AFTER,
         _budget.announce,
-        ("compiling the numba kernel, once for this installation (about 10-20 s; then cached on disk)",),
+        ("compiling the numba kernel, once for this installation (10-25 s; then cached on disk)",),
     )
     notice.daemon = True
     notice.start()

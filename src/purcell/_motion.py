@@ -17,7 +17,7 @@ import numpy as np
 
 from . import _budget
 from . import _chebyshev as cheb
-from ._batch import _piece_ends, cholesky_solve, path_table
+from ._batch import _piece_ends, cholesky_solve, integrate, path_table
 from ._errors import AccuracyWarning, GaitError, ModelError
 from ._hydrodynamics import _assemble, _bodies, _metric, _shapes, _solve
 from ._paths import ShapePath
@@ -297,8 +297,6 @@ def net_motion(
     >>> round(m.x / PAPER.l0, 4)
     0.2686
     """
-    from ._batch import integrate
-
     tol = positive("tol", tol, GaitError)
     table = path_table(path)
     if table is None:  # pieces of another kind: their own methods, in numpy
