@@ -5,6 +5,8 @@ shown in degrees, lengths in units of ``l0``, times in seconds. Nothing outside 
 matplotlib.
 """
 
+from ._animation import animation_bytes as animation_bytes
+from ._animation import animation_frames as animation_frames
 from ._geometric import plot_connection as plot_connection
 from ._geometric import plot_curvature as plot_curvature
 from ._motion import plot_gait as plot_gait

@@ -1,0 +1,164 @@
+"""Animations of the swimmer along a gait, like the paper's supplementary movies.
+
+The swimmer is drawn to scale in the plane (lengths in ``l0``) with the trail of the centre of its
+middle link; beside it, the gait loop in the joint-angle plane with the current shape marked. Frames
+are rendered with matplotlib (headless) and written as a GIF by Pillow (a dependency of matplotlib),
+or as an MP4 where ffmpeg is installed.
+"""
+
+from __future__ import annotations
+
+import io
+import shutil
+
+import numpy as np
+
+from .._errors import DataError
+from .._geometry import outline
+from .._history import Trajectory
+from .._paths import ShapePath
+from .._swimmer import Swimmer
+from ._motion import number, plot_gait
+
+__all__ = ["animation_frames", "animation_bytes", "MAX_FRAMES"]
+
+#: Most frames of one animation (a GIF of 800 x 400 pixels takes ~30 kB a frame).
+MAX_FRAMES = 2000
+
+
+def _limits(swimmer: Swimmer, trajectory: Trajectory) -> tuple[tuple[float, float], tuple[float, float]]:
+    """Fixed plane limits (in ``l0``) that hold the swimmer at every frame, with a margin."""
+    o = outline(swimmer, trajectory.shape, trajectory.pose)
+    points = [o.links.reshape(-1, 2), trajectory.pose[:, :2]]
+    for k, r in enumerate(o.radii):
+        points.append((o.spheres[:, k, None, :] + r * np.array([[1, 1], [-1, -1]])).reshape(-1, 2))
+    xy = np.concatenate(points) / swimmer.l0
+    low, high = xy.min(axis=0), xy.max(axis=0)
+    margin = 0.08 * max(float(np.max(high - low)), 1.0)
+    return (low[0] - margin, high[0] + margin), (low[1] - margin, high[1] + margin)
+
+
+def animation_frames(swimmer: Swimmer, path: ShapePath, trajectory: Trajectory):
+    """A figure and a function drawing frame ``i`` (the ``i``-th sample of ``trajectory``) on it.
+
+    Parameters
+    ----------
+    swimmer : Swimmer
+    path : ShapePath
+        The gait ``trajectory`` follows (drawn beside the swimmer, the current shape marked).
+    trajectory : Trajectory
+        From :func:`purcell.trajectory`; one frame per sample.
+
+    Returns
+    -------
+    (matplotlib.figure.Figure, callable)
+        ``draw(i)`` updates the figure to sample ``i``.
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Circle
+
+    l0 = swimmer.l0
+    (x0, x1), (y0, y1) = _limits(swimmer, trajectory)
+    ratio = float(np.clip((x1 - x0) / (y1 - y0), 0.8, 3.0))
+    fig = plt.figure(figsize=(4.2 * ratio + 4.2, 5.0), layout="constrained")
+    grid = fig.add_gridspec(1, 2, width_ratios=(ratio, 1.0))
+    plane, loop = fig.add_subplot(grid[0]), fig.add_subplot(grid[1])
+    plane.set(xlim=(x0, x1), ylim=(y0, y1), xlabel=r"$x / l_0$", ylabel=r"$y / l_0$", aspect="equal")
+    unit = f" {swimmer.length_unit}" if swimmer.length_unit else ""
+    plane.set_title(f"{swimmer.name} ($l_0$ = {number(l0)}{unit})", fontsize="medium")
+    trail = plane.plot([], [], color="C1", lw=1.2, label="path of the centre of link 0")[0]
+    links = [
+        plane.plot([], [], color="k", lw=2.5 if on else 1.0, solid_capstyle="round")[0]
+        for on in swimmer.link_drag
+    ]
+    joints = plane.plot([], [], "o", color="k", ms=3)[0]
+    spheres = [
+        plane.add_patch(Circle((0, 0), r / l0, facecolor="k", alpha=0.25, edgecolor="k"))
+        for r in (s.radius for s in swimmer.spheres)
+    ]
+    plane.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), fontsize="small", frameon=False)
+    plot_gait(path, loop, arrows=True)
+    loop.set_title("gait (joint angles)", fontsize="medium")
+    marker = loop.plot([], [], "o", color="C3", ms=8, zorder=5, label="current shape")[0]
+    loop.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2, fontsize="small", frameon=False)
+    clock = fig.suptitle("")
+    o = outline(swimmer, trajectory.shape, trajectory.pose)
+    ends, centres = o.links / l0, o.spheres / l0
+    xy = trajectory.pose[:, :2] / l0
+    shapes = np.degrees(trajectory.shape)
+
+    def draw(i: int) -> None:
+        trail.set_data(xy[: i + 1, 0], xy[: i + 1, 1])
+        for k, line in enumerate(links):
+            line.set_data(ends[i, k, :, 0], ends[i, k, :, 1])
+        joints.set_data(ends[i, 0, :, 0], ends[i, 0, :, 1])
+        for k, patch in enumerate(spheres):
+            patch.center = tuple(centres[i, k])
+        marker.set_data([shapes[i, 0]], [shapes[i, 1]])
+        clock.set_text(f"t = {trajectory.time[i]:.2f} s of {trajectory.periods * trajectory.period:g} s")
+
+    draw(0)
+    return fig, draw
+
+
+def animation_bytes(
+    swimmer: Swimmer,
+    path: ShapePath,
+    trajectory: Trajectory,
+    *,
+    kind: str = "gif",
+    fps: int = 20,
+    dpi: int = 100,
+) -> bytes:
+    """The animation of :func:`animation_frames` as a GIF (Pillow) or an MP4 (ffmpeg), in memory.
+
+    Raises
+    ------
+    DataError
+        More than :data:`MAX_FRAMES` frames, an unknown kind, or an MP4 without ffmpeg installed.
+    """
+    import matplotlib.pyplot as plt
+
+    count = len(trajectory.time)
+    if count > MAX_FRAMES:
+        raise DataError(
+            f"an animation of {count:,} frames is more than {MAX_FRAMES:,}: fewer frames or periods"
+        )
+    if kind not in ("gif", "mp4"):
+        raise DataError(f"an animation is written as .gif or .mp4, not .{kind}")
+    if kind == "mp4" and shutil.which("ffmpeg") is None:
+        raise DataError("an .mp4 needs ffmpeg, which is not installed here: write a .gif instead")
+    fig, draw = animation_frames(swimmer, path, trajectory)
+    try:
+        if kind == "gif":
+            from PIL import Image
+
+            frames = []
+            for i in range(count):
+                draw(i)
+                fig.canvas.draw()
+                rgba = np.asarray(fig.canvas.buffer_rgba())
+                frames.append(Image.fromarray(rgba[..., :3].copy()).quantize(colors=64))
+            buffer = io.BytesIO()
+            frames[0].save(
+                buffer,
+                format="GIF",
+                save_all=True,
+                append_images=frames[1:],
+                duration=int(round(1000 / fps)),
+                loop=0,
+                optimize=True,
+            )
+            return buffer.getvalue()
+        import tempfile
+
+        from matplotlib.animation import FFMpegWriter, FuncAnimation
+
+        anim = FuncAnimation(fig, draw, frames=count, blit=False)
+        with tempfile.TemporaryDirectory() as folder:
+            target = f"{folder}/animation.mp4"
+            anim.save(target, writer=FFMpegWriter(fps=fps), dpi=dpi)
+            with open(target, "rb") as f:
+                return f.read()
+    finally:
+        plt.close(fig)

@@ -1,0 +1,82 @@
+"""``purcell animate`` and the animation frames: the swimmer to scale along its gait, headless."""
+
+from __future__ import annotations
+
+import shutil
+
+import numpy as np
+import pytest
+from PIL import Image
+
+import purcell as pc
+from clitools import assert_refused, run, run_record
+from purcell.plot._animation import animation_frames
+
+
+def test_every_frame_shows_the_swimmer_where_the_trajectory_puts_it():
+    """Frame i draws the links of the outline at sample i, and the shape marker at the gait's shape."""
+    gait = pc.gait_preset(1, np.radians(55))
+    history = pc.trajectory(pc.SPERM, gait, period=2.0, periods=1, samples=8)
+    fig, draw = animation_frames(pc.SPERM, gait, history)
+    plane, loop = fig.axes[:2]
+    o = pc.outline(pc.SPERM, history.shape, history.pose)
+    for i in (0, 3, 8):
+        draw(i)
+        drawn = [line for line in plane.lines if len(line.get_xdata()) == 2 and line.get_linestyle() == "-"]
+        ends = np.array([np.column_stack(line.get_data()) for line in drawn[:3]])
+        assert np.allclose(ends, o.links[i] / pc.SPERM.l0)
+        marker = loop.lines[-1]
+        assert np.allclose(np.column_stack(marker.get_data())[0], np.degrees(history.shape[i]))
+        assert np.allclose(plane.patches[0].center, o.spheres[i, 0] / pc.SPERM.l0)  # the head sphere
+        assert fig._suptitle.get_text().startswith(f"t = {history.time[i]:.2f} s of 2 s")
+    # the swimmer stays inside the fixed limits at every frame
+    (x0, x1), (y0, y1) = plane.get_xlim(), plane.get_ylim()
+    xy = o.links.reshape(-1, 2) / pc.SPERM.l0
+    assert x0 < xy[:, 0].min() and xy[:, 0].max() < x1 and y0 < xy[:, 1].min() and xy[:, 1].max() < y1
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
+
+
+def test_animate_writes_a_gif_of_one_frame_per_sample(capsys, tmp_path):
+    out = tmp_path / "a.gif"
+    record = run_record(
+        capsys,
+        "animate",
+        "--swimmer",
+        "chlamy",
+        "--gait",
+        "5",
+        "--frames",
+        "4",
+        "--periods",
+        "2",
+        "--out",
+        out,
+    )
+    assert record["results"]["frames"] == 9 and record["results"]["periods"] == 2
+    with Image.open(out) as gif:
+        assert gif.format == "GIF" and gif.n_frames == 9
+        assert gif.size[0] > gif.size[1] > 300
+    assert record["results"]["bytes"] == out.stat().st_size
+
+
+@pytest.mark.parametrize(
+    ("argv", "fragment"),
+    [
+        (["--out", "a.png"], "give a .gif or .mp4 file name"),
+        (["--frames", "1000", "--periods", "3", "--out", "a.gif"], "is 3,000 frames, more than 2,000"),
+        (["--frames", "1", "--out", "a.gif"], "--frames"),
+        (["--out", "."], "--out"),
+    ],
+)
+def test_bad_animations_are_refused_before_any_work(capsys, tmp_path, monkeypatch, argv, fragment):
+    monkeypatch.chdir(tmp_path)
+    assert_refused(*run(capsys, "animate", *argv), fragment)
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.skipif(shutil.which("ffmpeg") is not None, reason="ffmpeg is installed here")
+def test_an_mp4_without_ffmpeg_says_to_write_a_gif(capsys, tmp_path):
+    assert_refused(*run(capsys, "animate", "--frames", "2", "--out", tmp_path / "a.mp4"), "needs ffmpeg")
+    assert list(tmp_path.iterdir()) == []
