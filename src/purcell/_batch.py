@@ -540,41 +540,40 @@ def backend_choice(backend: str | None) -> str:
     return "numpy"
 
 
-def _check_budget(batch: GaitBatch, n: int) -> None:
-    """Refuse a gait whose first level (``n + 1`` nodes per piece) is beyond the one-gait budget."""
+def _budget_fits(batch: GaitBatch):
+    """``fits(n)`` for a batch (as :func:`purcell._budget.check_integration` for one path): the gait of
+    most pieces and the gait of most harmonic terms are the first to exceed the one-gait budget."""
     counts = batch.pieces
     terms = np.zeros(len(batch.base), dtype=np.int64)
     arcs = batch.series >= 0
     terms[arcs] = batch.harmonics[batch.series[arcs] + 1] - batch.harmonics[batch.series[arcs]]
     per_gait = np.add.reduceat(terms, batch.start[:-1]) if len(terms) else np.zeros(len(batch))
     per_gait = np.where(counts > 0, per_gait, 0)
-    worst = int(np.argmax(counts))
-    if counts[worst] > _budget.MAX_PIECES:
-        raise GaitError(
-            f"gait {worst} of the batch has {counts[worst]:,} pieces: at most {_budget.MAX_PIECES:,}"
-        )
-    if counts[worst] * (n + 1) > _budget.MAX_EVALUATIONS:
-        raise GaitError(
-            f"gait {worst} of the batch is too large to integrate: {n + 1} nodes on each of its "
-            f"{counts[worst]:,} pieces would be {counts[worst] * (n + 1):,} connection evaluations, beyond "
-            f"the budget of {_budget.MAX_EVALUATIONS:,} (docs/limits.md)"
-        )
-    heavy = int(np.argmax(per_gait))
-    if per_gait[heavy] * (n + 1) > _budget.MAX_SERIES_TERMS:
-        raise GaitError(
-            f"gait {heavy} of the batch is too large to integrate: {n + 1} nodes on each of its pieces "
-            f"would sum {per_gait[heavy] * (n + 1):,} Fourier terms, beyond the budget of "
-            f"{_budget.MAX_SERIES_TERMS:,} (docs/limits.md)"
-        )
+    candidates = dict.fromkeys((int(np.argmax(counts)), int(np.argmax(per_gait))))
+
+    def fits(n: int) -> str:
+        for g in candidates:
+            why = _budget.integration_refusal(int(counts[g]), int(per_gait[g]), n)
+            if why:
+                return f"gait {g} of the batch is too large to integrate: {why}"
+        return ""
+
+    return fits
 
 
-def _levels(batch: GaitBatch) -> int:
-    """The finest degree the budget allows for every gait of ``batch`` (a power of two times 16)."""
-    worst = int(batch.pieces.max())
-    n = FIRST_NODES
-    while 2 * n <= MAX_NODES and worst * (2 * n + 1) <= _budget.MAX_EVALUATIONS:
-        n *= 2
-    return n
+def _check_budget(batch: GaitBatch, n: int):
+    """Refuse a gait whose first level (``n + 1`` nodes per piece) is beyond the one-gait budget;
+    returns the batch's ``fits``."""
+    worst = int(np.argmax(batch.pieces))
+    if batch.pieces[worst] > _budget.MAX_PIECES:
+        raise GaitError(
+            f"gait {worst} of the batch has {batch.pieces[worst]:,} pieces: at most {_budget.MAX_PIECES:,}"
+        )
+    fits = _budget_fits(batch)
+    refused = fits(n)
+    if refused:
+        raise GaitError(refused)
+    return fits
 
 
 def path_table(path: object) -> GaitBatch | None:
@@ -657,8 +656,9 @@ def _checked(swimmer: Swimmer, batch: GaitBatch, tol: float, nodes: int | None, 
         )
     if np.any(batch.pieces == 0):
         raise GaitError(f"gait {int(np.argmin(batch.pieces))} of the batch has no pieces")
-    _check_budget(batch, nodes or FIRST_NODES)
-    return integrate(swimmer, batch, tol, nodes, nodes or _levels(batch), backend)
+    fits = _check_budget(batch, nodes or FIRST_NODES)
+    levels = nodes or _budget.finest_nodes(fits, FIRST_NODES, MAX_NODES)
+    return integrate(swimmer, batch, tol, nodes, levels, backend)
 
 
 def _warn_missed(error: np.ndarray, used: np.ndarray, tol: float) -> None:
@@ -812,8 +812,3 @@ def _sweep_path(gait: object, amplitudes: object) -> tuple[object, np.ndarray]:
     if not hasattr(gait, "pieces"):
         raise GaitError(f"gait must be a preset number 1-5 or a ShapePath, got {gait!r}")
     return gait, amps
-
-
-def sweep_batch(gait: object, amplitudes: object) -> GaitBatch:
-    """The batch of ``gait`` (a preset 1-5 or a path) at each amplitude, as :func:`amplitude_sweep`."""
-    return GaitBatch.scaled(*_sweep_path(gait, amplitudes))

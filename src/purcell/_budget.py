@@ -78,6 +78,33 @@ def series_terms(pieces: Sequence[object]) -> int:
     return sum(len(cos[0]) for cos in (getattr(p, "cos", None) for p in pieces) if cos is not None)
 
 
+def integration_refusal(pieces: int, terms: int, n: int) -> str:
+    """Why one integration level of ``n + 1`` nodes on each of ``pieces`` pieces (``terms`` harmonic
+    terms in all) is beyond the budget, or an empty string if it fits."""
+    evaluations = pieces * (n + 1)
+    if evaluations > MAX_EVALUATIONS:
+        return (
+            f"{n + 1} nodes on each of its {pieces:,} pieces would be {evaluations:,} connection "
+            f"evaluations, beyond the budget of {MAX_EVALUATIONS:,} (docs/limits.md): give the gait "
+            "fewer pieces (fewer vertices, fewer harmonics)"
+        )
+    if terms * (n + 1) > MAX_SERIES_TERMS:
+        return (
+            f"{n + 1} nodes on each of its {pieces:,} pieces would sum {terms * (n + 1):,} Fourier "
+            f"terms, beyond the budget of {MAX_SERIES_TERMS:,} (docs/limits.md): give the gait "
+            "fewer harmonics"
+        )
+    return ""
+
+
+def finest_nodes(fits: Callable[[int], str], first: int, last: int) -> int:
+    """The finest degree of the doubling from ``first`` (up to ``last``) whose level ``fits``."""
+    n = first
+    while 2 * n <= last and not fits(2 * n):
+        n *= 2
+    return n
+
+
 def check_integration(path: object, nodes: int) -> Callable[[int], str]:
     """Refuse ``path`` if one integration level at ``nodes`` nodes per piece is beyond the budget.
 
@@ -92,20 +119,7 @@ def check_integration(path: object, nodes: int) -> Callable[[int], str]:
     terms = series_terms(path.pieces)
 
     def fits(n: int) -> str:
-        evaluations = pieces * (n + 1)
-        if evaluations > MAX_EVALUATIONS:
-            return (
-                f"{n + 1} nodes on each of its {pieces:,} pieces would be {evaluations:,} connection "
-                f"evaluations, beyond the budget of {MAX_EVALUATIONS:,} (docs/limits.md): give the gait "
-                "fewer pieces (fewer vertices, fewer harmonics)"
-            )
-        if terms * (n + 1) > MAX_SERIES_TERMS:
-            return (
-                f"{n + 1} nodes on each of its {pieces:,} pieces would sum {terms * (n + 1):,} Fourier "
-                f"terms, beyond the budget of {MAX_SERIES_TERMS:,} (docs/limits.md): give the gait "
-                "fewer harmonics"
-            )
-        return ""
+        return integration_refusal(pieces, terms, n)
 
     refused = fits(nodes)
     if refused:

@@ -302,9 +302,7 @@ def net_motion(
     if table is None:  # pieces of another kind: their own methods, in numpy
         return resolve(swimmer, path, tol=tol).net
     fits = _budget.check_integration(path, FIRST_NODES)
-    levels = FIRST_NODES
-    while 2 * levels <= _MAX_NODES and not fits(2 * levels):
-        levels *= 2
+    levels = _budget.finest_nodes(fits, FIRST_NODES, _MAX_NODES)
     joints = _bodies(swimmer).chain.n_joints
     if table.n_joints != joints:
         raise ModelError(f"phi must have shape (..., {joints}), got a path of {table.n_joints} joint angles")

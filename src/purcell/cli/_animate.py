@@ -10,15 +10,14 @@ from pathlib import Path
 from .._errors import DataError
 from .._geometry import check_clash
 from .._history import check_repeatable, trajectory
-from .._motion import MAX_PERIODS
 from .._output import check_writable, write_files
 from ._common import (
     add_model_arguments,
+    add_period_arguments,
     choose_gait,
     file_name,
     headless,
     inputs_of,
-    real_number,
     resolve_swimmer,
     whole_number,
 )
@@ -38,13 +37,7 @@ def register(commands: argparse._SubParsersAction) -> None:
         "the gait loop with the current shape marked, like the paper's supplementary movies.",
     )
     add_model_arguments(p)
-    p.add_argument(
-        "--periods",
-        type=whole_number(1, MAX_PERIODS),
-        default=1,
-        metavar="K",
-        help="periods shown (default 1)",
-    )
+    add_period_arguments(p, periods="periods shown", period="for the clock shown")
     p.add_argument(
         "--frames",
         type=whole_number(2),
@@ -52,13 +45,6 @@ def register(commands: argparse._SubParsersAction) -> None:
         metavar="N",
         help=f"frames per period, at least 2; frames x periods at most {MAX_FRAMES:,} (default 60, "
         f"{_FPS} frames a second)",
-    )
-    p.add_argument(
-        "--period",
-        type=real_number(positive=True),
-        default=1.0,
-        metavar="T",
-        help="the period in seconds, for the clock shown (default 1)",
     )
     p.add_argument("--out", type=file_name, required=True, metavar="F.gif|F.mp4", help="the animation file")
     p.add_argument("--json", action="store_true", help="print one JSON record (docs/records.md)")

@@ -16,9 +16,11 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TypeVar
 
+from .._budget import MAX_PERIOD, MIN_PERIOD
 from .._config import gait_from_dict, load_gait, load_swimmer, read_toml_stream
 from .._errors import DataError
 from .._gait_types import GAIT_TYPES, gait_preset
+from .._motion import MAX_PERIODS
 from .._output import check_writable, write_files
 from .._output import format_value as format_value  # the one formatter of results, shared with plot
 from .._paths import ShapePath
@@ -350,6 +352,26 @@ def add_model_arguments(p: argparse.ArgumentParser) -> None:
     add_swimmer_argument(p)
     add_gait_arguments(p)
     add_strict_argument(p)
+
+
+def add_period_arguments(p: argparse.ArgumentParser, *, periods: str, period: str) -> None:
+    """``--periods K`` and ``--period T`` (seconds), with one type and one bound wherever time is
+    followed; ``periods`` and ``period`` say what they are for."""
+    p.add_argument(
+        "--periods",
+        type=whole_number(1, MAX_PERIODS),
+        default=1,
+        metavar="K",
+        help=f"{periods}, at most {MAX_PERIODS:,} (default 1)",
+    )
+    p.add_argument(
+        "--period",
+        type=real_number(positive=True, high=MAX_PERIOD),  # and at least MIN_PERIOD: check_period
+        default=1.0,
+        metavar="T",
+        help=f"duration of one period in seconds, {period}, from {MIN_PERIOD:g} to {MAX_PERIOD:g} "
+        "(default 1)",
+    )
 
 
 def file_name(text: str) -> str:

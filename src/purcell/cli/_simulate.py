@@ -9,16 +9,17 @@ from pathlib import Path
 
 import numpy as np
 
-from .._budget import MAX_PERIOD, MAX_ROWS, MIN_PERIOD, check_integration
+from .._budget import MAX_ROWS, check_integration
 from .._errors import DataError, GaitError
 from .._geometry import check_clash
 from .._history import check_repeatable, trajectory
-from .._motion import DEFAULT_TOLERANCE, FIRST_NODES, MAX_PERIODS, NetMotion, check_period, resolve
+from .._motion import DEFAULT_TOLERANCE, FIRST_NODES, NetMotion, check_period, resolve
 from .._output import check_writable, write_files
 from .._paths import ShapePath
 from .._swimmer import Swimmer
 from ._common import (
     add_model_arguments,
+    add_period_arguments,
     check_plot_path,
     choose_gait,
     figure_bytes,
@@ -28,7 +29,6 @@ from ._common import (
     header,
     headless,
     inputs_of,
-    real_number,
     resolve_swimmer,
     whole_number,
 )
@@ -44,21 +44,7 @@ def register(commands: argparse._SubParsersAction) -> None:
         "with optional time history (CSV) and figure.",
     )
     add_model_arguments(sim)
-    sim.add_argument(
-        "--periods",
-        type=whole_number(1, MAX_PERIODS),
-        default=1,
-        metavar="K",
-        help=f"periods to follow, at most {MAX_PERIODS:,} (default 1)",
-    )
-    sim.add_argument(
-        "--period",
-        type=real_number(positive=True, high=MAX_PERIOD),  # and at least MIN_PERIOD: check_period
-        default=1.0,
-        metavar="T",
-        help="duration of one period in seconds, for the time history and the energy, from "
-        f"{MIN_PERIOD:g} to {MAX_PERIOD:g} (default 1)",
-    )
+    add_period_arguments(sim, periods="periods to follow", period="for the time history and the energy")
     sim.add_argument(
         "--samples",
         type=whole_number(2),
