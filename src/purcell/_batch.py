@@ -87,10 +87,10 @@ class GaitBatch:
         """Check the table's arrays against one another: the compiled kernel indexes them unchecked."""
         whole = {name: _whole(name, getattr(self, name)) for name in ("start", "series", "harmonics")}
         real = {
-            name: _reals(name, getattr(self, name), complex_ok=True)
+            name: _reals(f"the batch's {name}", getattr(self, name), complex_ok=True)
             for name in ("base", "slope", "cos", "sin")
         }
-        real.update({name: _reals(name, getattr(self, name)) for name in ("t0", "span")})
+        real.update({name: _reals(f"the batch's {name}", getattr(self, name)) for name in ("t0", "span")})
         for name, value in {**whole, **real}.items():
             object.__setattr__(self, name, value)
         start, series, harmonics = whole["start"], whole["series"], whole["harmonics"]
@@ -373,26 +373,22 @@ def _whole(name: str, value: object) -> np.ndarray:
 
 
 def _reals(name: str, value: object, complex_ok: bool = False) -> np.ndarray:
-    """``value`` as a finite float array (or complex, where allowed)."""
+    """``value`` as a finite float array (or complex, where allowed), or an error naming ``name``."""
     array = np.asarray(value)
     kinds = "fiuc" if complex_ok else "fiu"
     if array.dtype.kind not in kinds or array.dtype == bool:
-        raise GaitError(f"the batch's {name} must hold numbers, got an array of {array.dtype}")
+        raise GaitError(f"{name} must hold numbers, got an array of {array.dtype}")
     array = array.astype(complex if array.dtype.kind == "c" else float, copy=False)
     if not np.all(np.isfinite(array)):
-        raise GaitError(f"the batch's {name} must be finite")
+        raise GaitError(f"{name} must be finite")
     return array
 
 
 def _numbers(name: str, value: object) -> np.ndarray:
     """``value`` as a finite float array, or complex if it is complex (the parameters of a complex step)."""
-    array = np.asarray(value) if np.iscomplexobj(value) else None
-    if array is None:
-        return finite_array(name, value, (), GaitError)
-    array = array.astype(complex)
-    if not (np.all(np.isfinite(array.real)) and np.all(np.isfinite(array.imag))):
-        raise GaitError(f"{name} must be finite, got {value!r}")
-    return array
+    if np.iscomplexobj(value):
+        return _reals(name, value, complex_ok=True)
+    return finite_array(name, value, (), GaitError)
 
 
 def _ranges(starts: np.ndarray, counts: np.ndarray) -> np.ndarray:
