@@ -38,6 +38,32 @@ def test_every_frame_shows_the_swimmer_where_the_trajectory_puts_it():
     plt.close(fig)
 
 
+def test_a_frame_drawn_over_the_still_parts_is_the_frame_drawn_whole():
+    """The GIF draws the still parts once and only the moving artists per frame: the pixels are those of
+    a complete redraw of the same frame (up to antialiasing where moving and still lines cross)."""
+    from purcell.plot._animation import _renderer
+
+    gait = pc.gait_preset(5, np.radians(80))
+    history = pc.trajectory(pc.CHLAMY, gait, period=2.0, periods=1, samples=10)
+    fig, draw = animation_frames(pc.CHLAMY, gait, history)
+    render = _renderer(fig, draw)
+    fast = {i: render(i) for i in (0, 4, 10)}
+    for artist in draw.artists:
+        artist.set_animated(False)
+    for i, pixels in fast.items():
+        draw(i)
+        fig.canvas.draw()
+        whole = np.asarray(fig.canvas.buffer_rgba())[..., :3]
+        assert pixels.shape == whole.shape
+        differs = np.any(np.abs(pixels.astype(int) - whole.astype(int)) > 40, axis=-1)
+        assert differs.mean() < 2e-3, (i, differs.mean())
+        if i:
+            assert np.any(pixels != fast[0])  # the frames do change
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
+
+
 def test_animate_writes_a_gif_of_one_frame_per_sample(capsys, tmp_path):
     out = tmp_path / "a.gif"
     record = run_record(

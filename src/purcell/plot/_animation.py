@@ -52,7 +52,8 @@ def animation_frames(swimmer: Swimmer, path: ShapePath, trajectory: Trajectory):
     Returns
     -------
     (matplotlib.figure.Figure, callable)
-        ``draw(i)`` updates the figure to sample ``i``.
+        ``draw(i)`` updates the figure to sample ``i``; ``draw.artists`` are the artists it changes
+        (the rest of the figure stays as it is from frame to frame).
     """
     import matplotlib.pyplot as plt
     from matplotlib.patches import Circle
@@ -98,7 +99,30 @@ def animation_frames(swimmer: Swimmer, path: ShapePath, trajectory: Trajectory):
         clock.set_text(f"t = {trajectory.time[i]:.2f} s of {trajectory.periods * trajectory.period:g} s")
 
     draw(0)
+    draw.artists = (trail, *links, joints, *spheres, marker, clock)
     return fig, draw
+
+
+def _renderer(fig, draw):
+    """``render(i)``: the RGB pixels of frame ``i``. The still parts (axes, loop, labels) are drawn and
+    laid out once; each frame draws only the moving artists over a copy of them."""
+    canvas = fig.canvas
+    canvas.draw()  # the layout, once: it would be redone at every frame otherwise
+    fig.set_layout_engine("none")
+    moving = draw.artists
+    for artist in moving:
+        artist.set_animated(True)
+    canvas.draw()
+    still = canvas.copy_from_bbox(fig.bbox)
+
+    def render(i: int) -> np.ndarray:
+        draw(i)
+        canvas.restore_region(still)
+        for artist in moving:
+            fig.draw_artist(artist)
+        return np.asarray(canvas.buffer_rgba())[..., :3].copy()
+
+    return render
 
 
 def animation_bytes(
@@ -133,12 +157,13 @@ def animation_bytes(
         if kind == "gif":
             from PIL import Image
 
-            frames = []
-            for i in range(count):
-                draw(i)
-                fig.canvas.draw()
-                rgba = np.asarray(fig.canvas.buffer_rgba())
-                frames.append(Image.fromarray(rgba[..., :3].copy()).quantize(colors=64))
+            render = _renderer(fig, draw)
+            # one palette for every frame, from the last (the whole trail drawn): a steady picture
+            palette = Image.fromarray(render(count - 1)).quantize(colors=64, method=Image.Quantize.FASTOCTREE)
+            frames = [
+                Image.fromarray(render(i)).quantize(palette=palette, dither=Image.Dither.NONE)
+                for i in range(count)
+            ]
             buffer = io.BytesIO()
             frames[0].save(
                 buffer,
