@@ -8,6 +8,7 @@ minutes (or stops refining and says so, where a coarser answer is still an hones
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
@@ -164,6 +165,20 @@ def reporting_progress(stream) -> Iterator[None]:
         yield
     finally:
         _progress.clear()
+
+
+@contextmanager
+def steps_reported() -> Iterator[None]:
+    """Within the block, :func:`progress` stays silent (the caller reports each of its steps itself);
+    :func:`announce` still speaks (a first compile of the kernel, say)."""
+    if not _progress:
+        yield
+        return
+    start, _progress[1] = _progress[1], math.inf
+    try:
+        yield
+    finally:
+        _progress[1] = start
 
 
 def progress(message: str) -> None:

@@ -13,5 +13,9 @@ from ._motion import plot_gait as plot_gait
 from ._motion import plot_history as plot_history
 from ._motion import plot_swimmer as plot_swimmer
 from ._motion import plot_trajectory as plot_trajectory
+from ._paper import GAIT_COLORS as GAIT_COLORS
+from ._paper import plot_gait_structure as plot_gait_structure
+from ._paper import plot_period_history as plot_period_history
+from ._paper import plot_period_snapshots as plot_period_snapshots
 from ._scaling import plot_scaling as plot_scaling
 from ._simulation import plot_simulation as plot_simulation

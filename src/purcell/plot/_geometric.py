@@ -38,12 +38,26 @@ def _panels(axes, title: str):
     return axes
 
 
-def _overlay(ax, gait: ShapePath | None) -> None:
-    """Draw ``gait`` with its start and direction without changing the panel's limits or title."""
+def _overlay(ax, gait: ShapePath | None, *, color: str = "k", label: str | None = None) -> None:
+    """Draw ``gait`` with its start and direction without changing the panel's limits or title; a
+    labelled one gets a white halo and names its line for a legend."""
     if gait is None:
         return
     xlim, ylim, title = ax.get_xlim(), ax.get_ylim(), ax.get_title()
-    plot_gait(gait, ax, color="k")
+    lines, texts = len(ax.lines), len(ax.texts)
+    plot_gait(gait, ax, color=color)
+    if label is not None:
+        from matplotlib import patheffects
+
+        halo = [patheffects.withStroke(linewidth=3.5, foreground="white")]
+        drawn = ax.lines[lines:]
+        for line in drawn:
+            line.set_label("_nolegend_")
+            if line.get_color() == color:  # the gait and its start, not the guide lines
+                line.set_path_effects(halo)
+        drawn[0].set_label(label)
+        for arrow in ax.texts[texts:]:
+            arrow.arrow_patch.set_path_effects([patheffects.withStroke(linewidth=3.0, foreground="white")])
     ax.set(xlim=xlim, ylim=ylim, title=title)
 
 
@@ -66,6 +80,7 @@ def plot_curvature(
     *,
     part: str = "total",
     cmap: str = "RdBu_r",
+    gaits=None,
 ):
     r"""Heat maps of the constraint curvature ``F_x``, ``F_y``, ``F_theta`` over shape space.
 
@@ -82,6 +97,9 @@ def plot_curvature(
         ``F = dG + [G_1, G_2]``, or only its exterior-derivative or Lie-bracket part.
     cmap : str, default "RdBu_r"
         A diverging colormap; its centre is pinned to 0.
+    gaits : sequence of (label, ShapePath, color), optional
+        More gaits drawn over each map, each in its colour with a white halo (visible on red and on
+        blue) and named ``label`` for a legend (``axes[0].get_legend_handles_labels()``).
 
     Returns
     -------
@@ -106,6 +124,8 @@ def plot_curvature(
         _heat(ax, curvature.phi1, curvature.phi2, data[..., k], cmap, label)
         _frame(ax, curvature.phi1, curvature.phi2, f"${c}$: {what}")
         _overlay(ax, gait)
+        for label, path, color in gaits or ():
+            _overlay(ax, path, color=color, label=label)
     return axes
 
 

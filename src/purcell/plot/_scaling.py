@@ -13,7 +13,12 @@ _COLORS = {"x": "C0", "y": "C1", "theta": "C2"}
 
 
 def plot_scaling(
-    result: ScalingResult, ax=None, *, amplitude_label: str | None = None, angle: bool | None = None
+    result: ScalingResult,
+    ax=None,
+    *,
+    amplitude_label: str | None = None,
+    angle: bool | None = None,
+    prediction=None,
 ):
     """Draw ``|x_f| / l0``, ``|y_f| / l0`` and ``|theta_f|`` against ``eps`` on log-log axes.
 
@@ -29,6 +34,12 @@ def plot_scaling(
     angle : bool, optional
         ``eps`` is an angle, drawn in degrees (default: for a preset); otherwise a plain factor. The
         fits and their coefficients stay those of ``eps`` in rad.
+    prediction : Perturbation or mapping, optional
+        Predicted leading terms to draw beside the measurements: a
+        :class:`~purcell.analysis.Perturbation` (its ``leading``), or a mapping from component name
+        (``"x"``, ``"y"``, ``"theta"``) to ``(order, coefficient)`` or ``None``, the coefficient in the
+        swimmer's length unit (``x``, ``y``) or radians (``theta``) for ``eps`` in rad. Each is drawn
+        as ``|c| eps^p`` (``x``, ``y`` divided by ``l0``), dash-dotted in its component's colour.
 
     Returns
     -------
@@ -38,8 +49,9 @@ def plot_scaling(
     -----
     Filled markers are the values fitted, hollow ones those left out because they lie within
     ``result.margin`` times their rounding floor (dotted line). Solid lines are the fitted power laws
-    ``c eps^p``; dashed lines have the slopes of Gutman & Or's Table I (docs/model.md §7), drawn through the
-    middle of the fitted values, when the gait is a preset on a swimmer with the symmetries it needs.
+    ``c eps^p``, wide pale dash-dotted ones the predicted leading terms of ``prediction`` (if given);
+    dashed lines have the slopes of Gutman & Or's Table I (docs/model.md §7), drawn through the middle of
+    the fitted values, when the gait is a preset on a swimmer with the symmetries it needs.
     Exact zeros cannot be shown on log axes and are omitted. The legend sits to the right of the axes,
     where it covers no data.
 
@@ -56,8 +68,15 @@ def plot_scaling(
 
         _, ax = plt.subplots(figsize=(9.6, 4.8), layout="constrained")
     angle = result.preset is not None if angle is None else angle
+    shown = np.degrees(result.amplitudes) if angle else result.amplitudes
     for c in result.components:
-        _draw_component(ax, result, c, np.degrees(result.amplitudes) if angle else result.amplitudes)
+        _draw_component(ax, result, c, shown)
+    predicted = _predicted_terms(prediction)
+    for name, (order, coefficient) in predicted.items():
+        scale = 1.0 if name == "theta" else 1.0 / result.l0
+        line = abs(coefficient) * scale * result.amplitudes**order
+        # wide and pale under the fit, which it usually covers: both stay visible
+        ax.plot(shown, line, "-.", color=_COLORS[name], lw=3.2, alpha=0.45, zorder=1.8)
     ax.set_xscale("log")
     ax.set_yscale("log")
     _plain_eps_ticks(ax)
@@ -67,7 +86,8 @@ def plot_scaling(
     ylabel = r"net motion per period: $|x_f|$, $|y_f|$ in $l_0$, $|\theta_f|$ in rad"
     ax.set(xlabel=rf"$\varepsilon$: {amplitude_label}", ylabel=ylabel, title=_title(result))
     # beside the axes, not on them: the values fill the plot from corner to corner
-    ax.legend(handles=_legend_handles(result), loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize="small")
+    handles = _legend_handles(result) + _prediction_handles(result, predicted)
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize="small")
     return ax
 
 
@@ -122,6 +142,30 @@ def _legend_handles(result: ScalingResult) -> list:
     handles.append(Line2D([], [], ls=":", **grey, label="rounding floor"))
     if result.expected is not None:
         handles.append(Line2D([], [], ls="--", **grey, label="Table I slope"))
+    return handles
+
+
+def _predicted_terms(prediction) -> dict[str, tuple[float, float]]:
+    """``{component: (order, coefficient)}`` of the terms predicted, those predicted zero left out."""
+    if prediction is None:
+        return {}
+    leading = getattr(prediction, "leading", prediction)
+    out = {}
+    for name in _COLORS:
+        term = leading.get(name)
+        if term is not None and term[1] != 0:
+            out[name] = (float(term[0]), float(term[1]))
+    return out
+
+
+def _prediction_handles(result: ScalingResult, predicted: dict[str, tuple[float, float]]) -> list:
+    from matplotlib.lines import Line2D
+
+    handles = []
+    for name, (order, coefficient) in predicted.items():
+        value = abs(coefficient) * (1.0 if name == "theta" else 1.0 / result.l0)
+        label = rf"{_LABELS[name]}: predicted {value:.3g} $\varepsilon^{{{order:g}}}$ ($\varepsilon$ in rad)"
+        handles.append(Line2D([], [], ls="-.", lw=3.2, alpha=0.45, color=_COLORS[name], label=label))
     return handles
 
 

@@ -32,3 +32,17 @@ TABLE2_EXPERIMENT = {
 
 #: The digits Table II prints for each simulated value (4 significant figures).
 PRINTED_DIGITS = 4
+
+#: The runs of the paper's time-history figures: (gait type, swimmer preset, ``phi0`` deg, period s).
+#: Fig. 6: gaits 1-3 on the prototype; Fig. 9: gait 4 on the head-sphere swimmer, gait 5 on the
+#: body-sphere one. The paper gives no period for Fig. 9 (its time axis is in units of ``T``): 8 s is
+#: ours, and the net motion of a period does not depend on it.
+FIG6_RUNS = ((1, "paper", 55.0, 4.0), (2, "paper", 65.0, 8.0), (3, "paper", 50.0, 8.0))
+FIG9_RUNS = ((4, "sperm", 60.0, 8.0), (5, "chlamy", 80.0, 8.0))
+
+#: Where each row of Table I is measured: a swimmer of exactly the symmetry class the gait type needs
+#: (both symmetries for gaits 1-3, the axial one for gait 4, the front-back one for gait 5).
+TABLE1_SWIMMERS = {1: "paper", 2: "paper", 3: "paper", 4: "sperm", 5: "chlamy"}
+
+#: The amplitude ``phi0`` (deg) at which the loops of gaits 1-5 are drawn: the presets' defaults.
+LOOP_AMPLITUDES = {1: 55.0, 2: 65.0, 3: 50.0, 4: 50.0, 5: 50.0}

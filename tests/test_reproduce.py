@@ -1,0 +1,188 @@
+"""``purcell reproduce``: the paper's simulation results as one folder, written whole or not at all.
+
+The quick run is made once for the module (about 20 s); each test reads what it needs from it. The
+values in results.json are checked against the package's own net motion computed here directly, and
+against the paper's printed Table II.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from pathlib import Path
+
+import pytest
+from PIL import Image
+
+import purcell as pc
+from clitools import PNG_MAGIC, assert_refused, record_validator, run
+from purcell.report import TABLE2_SIMULATION
+from purcell.report._reproduce import MANIFEST, reproduce
+
+
+@pytest.fixture(scope="module")
+def quick(tmp_path_factory) -> tuple[Path, dict]:
+    """One ``purcell reproduce --quick --json`` into a new folder: (the folder, the JSON record)."""
+    import sys
+
+    from purcell.cli import main
+
+    folder = tmp_path_factory.mktemp("reproduce") / "results"
+    out = tmp_path_factory.mktemp("stdout") / "record.json"
+    saved = sys.stdout
+    with open(out, "w") as f:
+        sys.stdout = f
+        try:
+            code = main(["reproduce", "--quick", "--out", str(folder), "--json"])
+        finally:
+            sys.stdout = saved
+    assert code == 0
+    return folder, json.loads(out.read_text())
+
+
+def test_the_record_is_the_one_record_shape_and_lists_every_file(quick):
+    folder, record = quick
+    record_validator().validate(record)
+    assert record["command"] == "reproduce"
+    files = record["results"]["files"]
+    assert {"report.md", "report.html", "results.json"} <= set(files)
+    on_disk = {str(p.relative_to(folder)) for p in folder.rglob("*") if p.is_file()}
+    assert on_disk == set(files) | {MANIFEST}  # nothing else, no temporary file left behind
+    assert json.loads((folder / MANIFEST).read_text())["files"] == files
+
+
+def test_results_json_holds_table_ii_as_the_package_computes_it(quick):
+    folder, _ = quick
+    results = json.loads((folder / "results.json").read_text())
+    assert results["package_version"] == pc.__version__ and results["settings"]["quick"] is True
+    table = results["table2"]
+    assert list(table) == ["1", "2", "3", "4"]
+    for key, (swimmer, gait, phi0) in {
+        "1": (pc.PAPER, 1, 55),
+        "2": (pc.PAPER, 2, 65),
+        "3": (pc.PAPER, 3, 50),
+        "4": (pc.ASYMMETRIC, 4, 50),
+    }.items():
+        m = pc.net_motion(swimmer, pc.gait_preset(gait, math.radians(phi0)), backend="numpy")
+        ours = table[key]
+        assert ours["x_over_l0"] == pytest.approx(m.x / swimmer.l0, abs=1e-13)
+        assert ours["y_over_l0"] == pytest.approx(m.y / swimmer.l0, abs=1e-13)
+        assert ours["theta"] == pytest.approx(m.theta, abs=1e-13)
+    for key in ("1", "2", "3"):  # the paper's simulation row, in magnitude, to its 4 printed digits
+        for c, printed in TABLE2_SIMULATION[key].items():
+            assert float(f"{abs(table[key][c]):.4g}") == pytest.approx(printed, abs=1e-15), (key, c)
+
+
+def test_results_json_holds_table_i_and_fig15(quick):
+    folder, _ = quick
+    results = json.loads((folder / "results.json").read_text())
+    table1 = results["table1"]
+    assert list(table1) == ["1", "2", "3", "4", "5"]
+    for key, row in table1.items():
+        for c in ("x", "y", "theta"):
+            entry = row[c]
+            assert entry["predicted"] == entry["table_i"]  # the expansion gives Table I's order
+            if entry["table_i"] is None:
+                assert entry["vanishes"] and entry["measured"] is None
+            else:  # and the measured slope is that order, to its precision
+                assert abs(entry["measured"] - entry["table_i"]) < 0.06, (key, c, entry)
+    fig15 = results["fig15"]
+    assert len(fig15["phi0_deg"]) == len(fig15["x_over_l0"]) == results["settings"]["fig15_points"]
+    assert 100 < fig15["clash_deg"] < 110 and fig15["peak_deg"] < fig15["clash_deg"] < fig15["reversal_deg"]
+    steps = fig15["paper_steps"]
+    assert steps["phi0_deg"] == [20, 25, 30, 35, 40, 45, 50]
+    assert steps["x_over_l0"][-2] < steps["x_over_l0"][-1]  # still rising at 50 deg, as in the paper
+
+
+def test_every_figure_is_a_png_of_150_dpi_with_a_pdf_beside_it(quick):
+    folder, record = quick
+    pngs = sorted((folder / "figures").glob("*.png"))
+    assert len(pngs) >= 10
+    for png in pngs:
+        assert png.read_bytes()[:8] == PNG_MAGIC
+        with Image.open(png) as im:
+            assert round(im.info["dpi"][0]) >= 150, png.name
+        pdf = png.with_suffix(".pdf")
+        assert pdf.read_bytes()[:5] == b"%PDF-", pdf.name
+    gifs = sorted((folder / "animations").glob("*.gif"))
+    assert [g.name.split("_")[0] for g in gifs] == [f"gait{n}" for n in range(1, 6)]
+    for gif in gifs:
+        with Image.open(gif) as im:
+            assert im.n_frames == record["results"]["settings"]["animation_frames"] + 1
+
+
+def test_the_html_report_is_self_contained_and_the_markdown_links_its_files(quick):
+    folder, _ = quick
+    page = (folder / "report.html").read_text()
+    sources = re.findall(r'src="([^"]*)"', page)
+    embedded = ("data:image/png;base64,", "data:image/gif;base64,")
+    assert sources and all(s.startswith(embedded) for s in sources)
+    assert "http://" not in page and "https://" not in page and "<script" not in page
+    md = (folder / "report.md").read_text()
+    links = re.findall(r"\]\(([^)]+)\)", md)
+    assert links and all((folder / link).is_file() for link in links)
+    for title in ("Table II", "Table I", "Fig. 6", "Fig. 9", "Fig. 15"):
+        assert title in md
+    assert "0.0606" in md and "not the paper's exact" in md  # gait 4 is a stated convention
+
+
+def test_a_rerun_writes_the_same_bytes_and_removes_what_it_no_longer_writes(tmp_path):
+    folder = tmp_path / "r"
+    first = reproduce(folder, quick=True, only=["table2", "fig15"])
+    before = {n: (folder / n).read_bytes() for n in first.files}
+    (folder / "mine.txt").write_text("a note of the user's")
+    again = reproduce(folder, quick=True, only=["table2", "fig15"])
+    assert again.files == first.files
+    assert {n: (folder / n).read_bytes() for n in again.files} == before  # md, html, json, png, pdf
+    smaller = reproduce(folder, quick=True, only=["table2"], formats=["md"])
+    assert not (folder / "figures" / "fig15.png").exists() and not (folder / "report.html").exists()
+    assert (folder / "figures" / "table2.png").exists() and "fig15" not in json.loads(
+        (folder / "results.json").read_text()
+    )
+    assert (folder / "mine.txt").read_text() == "a note of the user's"  # never the user's files
+    assert set(smaller.files) == {"report.md", "results.json", "figures/table2.png", "figures/table2.pdf"}
+
+
+def test_a_failed_run_leaves_the_folder_as_it_was(tmp_path, monkeypatch):
+    folder = tmp_path / "r"
+    reproduce(folder, quick=True, only=["table2"])
+    before = {p: p.read_bytes() for p in folder.rglob("*") if p.is_file()}
+
+    def broken(*args, **kwargs):
+        raise pc.DataError("a figure could not be drawn")
+
+    monkeypatch.setattr("purcell.report._figures.figure_fig15", broken)
+    with pytest.raises(pc.DataError):
+        reproduce(folder, quick=True, only=["table2", "fig15"])
+    assert {p: p.read_bytes() for p in folder.rglob("*") if p.is_file()} == before
+
+
+@pytest.mark.parametrize(
+    ("argv", "fragment"),
+    [
+        (["--only", "table3"], "--only table3: not a result; choose from loops"),
+        (["--only", ","], "needs comma-separated names"),
+        (["--format", "pdf"], "--format pdf: choose md, html"),
+    ],
+)
+def test_bad_choices_are_refused_before_any_work(capsys, tmp_path, argv, fragment):
+    folder = tmp_path / "r"
+    assert_refused(*run(capsys, "reproduce", "--out", folder, *argv), fragment)
+    assert not folder.exists()
+
+
+def test_a_folder_of_other_files_is_refused_unless_forced(capsys, tmp_path):
+    folder = tmp_path / "papers"
+    folder.mkdir()
+    (folder / "draft.tex").write_text("mine")
+    refused = run(capsys, "reproduce", "--out", folder, "--only", "table2")
+    assert_refused(*refused, "did not write (draft.tex)")
+    assert [p.name for p in folder.iterdir()] == ["draft.tex"]
+    code, out, err = run(capsys, "reproduce", "--out", folder, "--only", "table2", "--force")
+    assert code == 0, err
+    assert (folder / "draft.tex").read_text() == "mine" and (folder / "results.json").is_file()
+    assert "gait 1:  x/l0    0.2686 | 0.2686" in out
+    file = tmp_path / "a-file"
+    file.write_text("x")
+    assert_refused(*run(capsys, "reproduce", "--out", file), "is a file, not a folder")
