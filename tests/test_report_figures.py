@@ -188,10 +188,10 @@ def test_figure_scaling():
     assert_laid_out(fig)
     axes = _visible(fig)
     assert [ax.get_title() for ax in axes] == [
-        "gait 1 on paper",
-        "gait 3 on paper",
-        "gait 4 on sperm",
-        "gait 5 on chlamy",
+        "gait 1 on swimmer 'paper'",
+        "gait 3 on swimmer 'paper'",
+        "gait 4 on swimmer 'sperm'",
+        "gait 5 on swimmer 'chlamy'",
     ]
     assert all(ax.get_xscale() == ax.get_yscale() == "log" and "(deg)" in ax.get_xlabel() for ax in axes)
     assert all("rad" in ax.get_ylabel() and "l_0" in ax.get_ylabel() for ax in axes)

@@ -127,7 +127,7 @@ def test_the_html_report_is_self_contained_and_the_markdown_links_its_files(quic
     assert "0.0606" in md and "not the paper's exact" in md  # gait 4 is a stated convention
 
 
-def test_a_rerun_writes_the_same_bytes_and_removes_what_it_no_longer_writes(tmp_path):
+def test_a_rerun_writes_the_same_bytes_and_removes_what_it_no_longer_writes_only_when_forced(tmp_path):
     folder = tmp_path / "r"
     first = reproduce(folder, quick=True, only=["table2", "fig15"])
     before = {n: (folder / n).read_bytes() for n in first.files}
@@ -135,7 +135,10 @@ def test_a_rerun_writes_the_same_bytes_and_removes_what_it_no_longer_writes(tmp_
     again = reproduce(folder, quick=True, only=["table2", "fig15"])
     assert again.files == first.files
     assert {n: (folder / n).read_bytes() for n in again.files} == before  # md, html, json, png, pdf
-    smaller = reproduce(folder, quick=True, only=["table2"], formats=["md"])
+    with pytest.raises(pc.DataError, match="holds a reproduction with fig15, which this run does not make"):
+        reproduce(folder, quick=True, only=["table2"])  # it would remove fig15: refused, nothing touched
+    assert {n: (folder / n).read_bytes() for n in again.files} == before
+    smaller = reproduce(folder, quick=True, only=["table2"], formats=["md"], force=True)
     assert not (folder / "figures" / "fig15.png").exists() and not (folder / "report.html").exists()
     assert (folder / "figures" / "table2.png").exists() and "fig15" not in json.loads(
         (folder / "results.json").read_text()
@@ -186,3 +189,20 @@ def test_a_folder_of_other_files_is_refused_unless_forced(capsys, tmp_path):
     file = tmp_path / "a-file"
     file.write_text("x")
     assert_refused(*run(capsys, "reproduce", "--out", file), "is a file, not a folder")
+
+
+def test_a_forged_manifest_cannot_make_a_run_delete_other_files(tmp_path):
+    folder = tmp_path / "r"
+    reproduce(folder, quick=True, only=["table2"])
+    outside = tmp_path / "precious.txt"
+    outside.write_text("keep")
+    (folder / "notes.md").write_text("keep")
+    manifest = folder / MANIFEST
+    manifest.write_text(
+        json.dumps({"results": ["table2"], "files": ["../precious.txt", "notes.md", str(outside)]})
+    )
+    reproduce(folder, quick=True, only=["table2"])
+    assert outside.read_text() == "keep" and (folder / "notes.md").read_text() == "keep"
+    manifest.write_text("[1, 2")
+    with pytest.raises(pc.DataError, match="unreadable"):
+        reproduce(folder, quick=True, only=["table2"])

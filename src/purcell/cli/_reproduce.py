@@ -37,7 +37,9 @@ def register(commands: argparse._SubParsersAction) -> None:
         metavar="DIR",
         help="the folder to write (default results/); one holding other files is refused without --force",
     )
-    p.add_argument("--quick", action="store_true", help="fewer points, for tests and a first look (~20 s)")
+    p.add_argument(
+        "--quick", action="store_true", help="fewer points, for tests and a first look (about 15 s)"
+    )
     p.add_argument(
         "--only",
         type=_names,
@@ -66,17 +68,22 @@ def _command_line(args: argparse.Namespace) -> str:
     return " ".join(words)
 
 
-def _progress(line: str) -> None:
-    """A line as each result starts and ends, on a terminal (a log or a test reads only the outcome)."""
-    if sys.stderr.isatty():
-        print(f"purcell: {line}", file=sys.stderr, flush=True)
+def _progress(line: str, seconds: float | None) -> None:
+    """One line a result on a terminal, completed when it is done (a log or a test reads only the
+    outcome)."""
+    if not sys.stderr.isatty():
+        return
+    if seconds is None:
+        print(f"purcell: {line}", end="", file=sys.stderr, flush=True)
+    else:
+        print(f" done in {seconds:.1f} s", file=sys.stderr, flush=True)
 
 
 def _reproduce(args: argparse.Namespace, out: io.TextIOBase) -> Report:
     from ..report._reproduce import check_folder, check_selection, printed_value, reproduce
 
-    check_selection(args.only, args.format)  # refuse bad names before any work
-    check_folder(Path(args.out), force=args.force)
+    names, _ = check_selection(args.only, args.format)  # refuse bad names before any work
+    check_folder(Path(args.out), names, force=args.force)
     headless()
     done = reproduce(
         args.out,

@@ -38,7 +38,9 @@ def _limits(swimmer: Swimmer, trajectory: Trajectory) -> tuple[tuple[float, floa
     return (low[0] - margin, high[0] + margin), (low[1] - margin, high[1] + margin)
 
 
-def animation_frames(swimmer: Swimmer, path: ShapePath, trajectory: Trajectory):
+def animation_frames(
+    swimmer: Swimmer, path: ShapePath, trajectory: Trajectory, *, color: str = "C0", title: str | None = None
+):
     """A figure and a function drawing frame ``i`` (the ``i``-th sample of ``trajectory``) on it.
 
     Parameters
@@ -48,6 +50,10 @@ def animation_frames(swimmer: Swimmer, path: ShapePath, trajectory: Trajectory):
         The gait ``trajectory`` follows (drawn beside the swimmer, the current shape marked).
     trajectory : Trajectory
         From :func:`purcell.trajectory`; one frame per sample.
+    color : str, default "C0"
+        Of the gait loop and the trail (the swimmer is black).
+    title : str, optional
+        Above the clock (default: none).
 
     Returns
     -------
@@ -67,7 +73,7 @@ def animation_frames(swimmer: Swimmer, path: ShapePath, trajectory: Trajectory):
     plane.set(xlim=(x0, x1), ylim=(y0, y1), xlabel=r"$x / l_0$", ylabel=r"$y / l_0$", aspect="equal")
     unit = f" {swimmer.length_unit}" if swimmer.length_unit else ""
     plane.set_title(f"{swimmer.name} ($l_0$ = {number(l0)}{unit})", fontsize="medium")
-    trail = plane.plot([], [], color="C1", lw=1.2, label="path of the centre of link 0")[0]
+    trail = plane.plot([], [], color=color, lw=1.2, label="path of the centre of link 0")[0]
     links = [
         plane.plot([], [], color="k", lw=2.5 if on else 1.0, solid_capstyle="round")[0]
         for on in swimmer.link_drag
@@ -78,9 +84,9 @@ def animation_frames(swimmer: Swimmer, path: ShapePath, trajectory: Trajectory):
         for r in (s.radius for s in swimmer.spheres)
     ]
     plane.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), fontsize="small", frameon=False)
-    plot_gait(path, loop, arrows=True)
+    plot_gait(path, loop, color=color, arrows=True)
     loop.set_title("gait (joint angles)", fontsize="medium")
-    marker = loop.plot([], [], "o", color="C3", ms=8, zorder=5, label="current shape")[0]
+    marker = loop.plot([], [], "o", color="k", mec="white", ms=9, zorder=5, label="current shape")[0]
     loop.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2, fontsize="small", frameon=False)
     clock = fig.suptitle("")
     o = outline(swimmer, trajectory.shape, trajectory.pose)
@@ -96,7 +102,8 @@ def animation_frames(swimmer: Swimmer, path: ShapePath, trajectory: Trajectory):
         for k, patch in enumerate(spheres):
             patch.center = tuple(centres[i, k])
         marker.set_data([shapes[i, 0]], [shapes[i, 1]])
-        clock.set_text(f"t = {trajectory.time[i]:.2f} s of {trajectory.periods * trajectory.period:g} s")
+        now = f"t = {trajectory.time[i]:.2f} s of {trajectory.periods * trajectory.period:g} s"
+        clock.set_text(now if title is None else f"{title}\n{now}")
 
     draw(0)
     draw.artists = (trail, *links, joints, *spheres, marker, clock)
@@ -133,8 +140,11 @@ def animation_bytes(
     kind: str = "gif",
     fps: int = 20,
     dpi: int = 100,
+    color: str = "C0",
+    title: str | None = None,
 ) -> bytes:
-    """The animation of :func:`animation_frames` as a GIF (Pillow) or an MP4 (ffmpeg), in memory.
+    """The animation of :func:`animation_frames` (``color``, ``title`` as there) as a GIF (Pillow) or an
+    MP4 (ffmpeg), in memory.
 
     Raises
     ------
@@ -152,7 +162,7 @@ def animation_bytes(
         raise DataError(f"an animation is written as .gif or .mp4, not .{kind}")
     if kind == "mp4" and shutil.which("ffmpeg") is None:
         raise DataError("an .mp4 needs ffmpeg, which is not installed here: write a .gif instead")
-    fig, draw = animation_frames(swimmer, path, trajectory)
+    fig, draw = animation_frames(swimmer, path, trajectory, color=color, title=title)
     try:
         if kind == "gif":
             from PIL import Image

@@ -77,13 +77,18 @@ def figure_loops(loops: Sequence[tuple]):
     Returns
     -------
     matplotlib.figure.Figure
-        One panel a gait in a row, titled ``gait N (name)``; a shared legend under them.
+        One panel a gait, three a row, titled ``gait N (name)``; a shared legend in the free slot (or
+        under them).
     """
     from matplotlib.lines import Line2D
 
     n = len(loops)
-    fig = _figure(3.6 * n + 0.4, 4.6)
-    axes = fig.subplots(1, n, squeeze=False)[0]
+    cols = min(n, 3)
+    rows = -(-n // cols)
+    fig = _figure(4.0 * cols + 0.4, 4.3 * rows)
+    axes = fig.subplots(rows, cols, squeeze=False).ravel()
+    for ax in axes[n:]:
+        ax.set_visible(False)
     for ax, (gait, path, structure) in zip(axes, loops):
         plot_gait_structure(path, structure, ax, number=gait)
         ax.set_title(
@@ -110,13 +115,22 @@ def figure_loops(loops: Sequence[tuple]):
             label=r"F1 ($\phi \to -\phi$): point reflection through the origin",
         ),
     ]
-    _outside_legend(fig, handles, ncols=3)
+    if n < len(axes):  # the legend in the free slot (the last of the grid)
+        fig.legend(
+            handles=handles,
+            loc="center",
+            bbox_to_anchor=((cols - 0.5) / cols, 0.5 / rows),
+            frameon=False,
+            fontsize="small",
+        )
+    else:
+        _outside_legend(fig, handles, ncols=3)
     return fig
 
 
 def _run_title(gait: int, swimmer, path, trajectory) -> str:
     return (
-        f"gait {gait} on {swimmer.name}\n"
+        f"gait {gait} on swimmer '{swimmer.name}'\n"
         rf"$\phi_0$ = {phi0_degrees(path)}$^\circ$, T = {_number(trajectory.period)} s"
     )
 
@@ -171,13 +185,13 @@ def figure_scaling(rows: Sequence[tuple]):
     axes = fig.subplots(lines, cols, squeeze=False).ravel()
     for ax, (gait, result, prediction) in zip(axes, rows):
         plot_scaling(result, ax, prediction=prediction)
-        ax.set_title(f"gait {gait} on {result.swimmer}", color=GAIT_COLORS[gait], fontweight="bold")
+        ax.set_title(f"gait {gait} on swimmer '{result.swimmer}'", color=GAIT_COLORS[gait], fontweight="bold")
         ax.set_ylabel(r"$|x_f|/l_0$, $|y_f|/l_0$, $|\theta_f|$ (rad)")
     for ax in axes[n:]:
         ax.set_visible(False)
     fig.suptitle(
-        r"net motion per period of the gait $\varepsilon\,\Phi$ against its amplitude: measured (markers, "
-        "fit: solid), predicted by the expansion (dash-dotted), Table I's slope (dashed)"
+        r"net motion per period of the gait $\varepsilon\,\Phi$ against its amplitude: measured (markers) "
+        "and its fitted power law (solid), predicted by the expansion (pale band), Table I's slope (dashed)"
     )
     return fig
 
@@ -272,7 +286,9 @@ def figure_fig15(fig15):
         0, Line2D([], [], color=color, marker="o", ls="none", label="(a): at the paper's amplitudes")
     )
     _outside_legend(fig, handles, ncols=4)
-    fig.suptitle(r"gait 1 (Purcell's square) on paper: net forward motion per period against $\phi_0$")
+    fig.suptitle(
+        r"gait 1 (Purcell's square) on swimmer 'paper': net forward motion per period against $\phi_0$"
+    )
     return fig
 
 
@@ -416,7 +432,8 @@ def figure_curvature(curvature, gaits: Sequence[tuple]):
     handles, _ = axes[0].get_legend_handles_labels()
     fig.legend(handles=handles, loc="outside lower center", ncols=min(len(handles), 3), frameon=False)
     fig.suptitle(
-        f"constraint curvature of {curvature.swimmer}: a small counter-clockwise loop of area $A$ (rad$^2$) "
+        f"constraint curvature of swimmer '{curvature.swimmer}': a small counter-clockwise loop of area $A$ "
+        "(rad$^2$) "
         "moves the swimmer by about $A\\,F$ (body frame)"
     )
     return fig

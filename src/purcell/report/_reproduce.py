@@ -13,6 +13,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 import tempfile
 import time
 from collections.abc import Callable, Sequence
@@ -53,6 +54,12 @@ FORMATS = ("md", "html")
 
 #: The file that marks a folder as written by :func:`reproduce`, listing what it wrote.
 MANIFEST = ".purcell-reproduce.json"
+
+#: The names of the files a run writes: the only ones a later run removes (a manifest is a file anyone
+#: can edit: it cannot make a run delete anything else).
+_OURS = re.compile(
+    r"report\.(md|html)|results\.json|figures/[a-z0-9_]+\.(png|pdf)|animations/gait[1-5]_[a-z0-9]+\.(gif|mp4)"
+)
 
 
 @dataclass(frozen=True)
@@ -96,9 +103,10 @@ def check_selection(only: Sequence[str] | None, formats: Sequence[str]) -> tuple
     return [n for n in RESULTS if n in chosen], formats
 
 
-def check_folder(folder: Path, *, force: bool = False) -> set[str]:
-    """Refuse a folder that holds files :func:`reproduce` did not write (unless ``force``); return the
-    files a previous run wrote there (to be replaced, or removed if this run does not write them)."""
+def check_folder(folder: Path, names: Sequence[str] = tuple(RESULTS), *, force: bool = False) -> set[str]:
+    """Refuse a folder that holds files :func:`reproduce` did not write, or an earlier reproduction with
+    results that this one (``names``) does not make, unless ``force``; return the files an earlier run
+    wrote there (to be replaced, or removed if this run does not write them)."""
     if folder.exists() and not folder.is_dir():
         raise DataError(f"--out {str(folder)!r} is a file, not a folder")
     if not folder.exists():
@@ -106,13 +114,23 @@ def check_folder(folder: Path, *, force: bool = False) -> set[str]:
     manifest = folder / MANIFEST
     if manifest.is_file():
         try:
-            return set(json.loads(manifest.read_text())["files"])
+            earlier = json.loads(manifest.read_text())
+            files, made = set(earlier["files"]), list(earlier.get("results", RESULTS))
+            if not all(isinstance(f, str) for f in files) or not all(isinstance(n, str) for n in made):
+                raise TypeError
         except (ValueError, KeyError, TypeError, OSError):
             if not force:
                 raise DataError(
                     f"--out {str(folder)!r}: its {MANIFEST} is unreadable: choose another folder, or --force"
                 ) from None
             return set()
+        dropped = [n for n in made if n not in names]
+        if dropped and not force:
+            raise DataError(
+                f"--out {str(folder)!r} holds a reproduction with {', '.join(dropped)}, which this run "
+                "does not make and would remove: choose another folder, add them to --only, or --force"
+            )
+        return files
     others = sorted(p.name for p in folder.iterdir())
     if others and not force:
         shown = ", ".join(others[:3]) + (", ..." if len(others) > 3 else "")
@@ -131,7 +149,7 @@ def reproduce(
     formats: Sequence[str] = FORMATS,
     force: bool = False,
     command: str = "purcell reproduce",
-    progress: Callable[[str], None] | None = None,
+    progress: Callable[[str, float | None], None] | None = None,
 ) -> Reproduction:
     """Compute, draw and write the paper's simulation results into ``folder``.
 
@@ -149,7 +167,7 @@ def reproduce(
     command : str
         The command line recorded in the note (a rerun of it gives the same files).
     progress : callable, optional
-        Called with one line as each result starts and ends.
+        ``progress(line, None)`` as each result starts, ``progress(line, seconds)`` as it ends.
 
     Returns
     -------
@@ -164,19 +182,19 @@ def reproduce(
 
     names, formats = check_selection(only, formats)
     folder = Path(folder)
-    previous = check_folder(folder, force=force)
+    previous = check_folder(folder, names, force=force)
     settings = Settings.of(quick)
-    say = progress or (lambda line: None)
+    say = progress or (lambda line, seconds: None)
     with _budget.steps_reported(), tempfile.TemporaryDirectory(prefix="purcell-reproduce-") as staging:
         stage = Path(staging)
         note = _Note(stage, settings)
         note.start(__version__, command, names)
         for i, name in enumerate(names, 1):
-            say(f"[{i}/{len(names)}] {RESULTS[name]} ...")
+            say(f"[{i}/{len(names)}] {RESULTS[name]} ...", None)
             began = time.perf_counter()
             getattr(note, name)()
-            say(f"[{i}/{len(names)}] {RESULTS[name]}: done in {time.perf_counter() - began:.1f} s")
-        note.finish()
+            say(f"[{i}/{len(names)}] {RESULTS[name]}", time.perf_counter() - began)
+        note.finish(names)
         results = {"package_version": __version__, "command": command, "settings": asdict(settings)}
         results.update(note.results)
         written = dict(note.files)
@@ -187,7 +205,7 @@ def reproduce(
         if "html" in formats:
             written["report.html"] = doc.html_page(note.blocks, stage, title).encode()
         files = tuple(sorted(written))
-        written[MANIFEST] = (json.dumps({"files": list(files)}, indent=2) + "\n").encode()
+        written[MANIFEST] = (json.dumps({"results": names, "files": list(files)}, indent=2) + "\n").encode()
         _put(folder, written, previous - set(written))
     return Reproduction(folder, files, results)
 
@@ -199,14 +217,29 @@ def _put(folder: Path, written: dict[str, bytes], stale: set[str]) -> None:
         (folder / name).parent.mkdir(parents=True, exist_ok=True)
     manifest = {MANIFEST: written[MANIFEST]}
     write_files([(folder / n, data) for n, data in written.items() if n != MANIFEST])
-    for name in sorted(stale):
+    for name in sorted(n for n in stale if _OURS.fullmatch(n)):  # never a name this run could not write
         target = folder / name
-        if target.is_file() and folder.resolve() in target.resolve().parents:
+        if target.is_file() and not target.is_symlink() and folder.resolve() in target.resolve().parents:
             target.unlink()
-    for sub in sorted({(folder / n).parent for n in stale}, reverse=True):
+    for sub in sorted({(folder / n).parent for n in stale if _OURS.fullmatch(n)}, reverse=True):
         if sub != folder and sub.is_dir() and not any(sub.iterdir()):
             sub.rmdir()
     write_files([(folder / n, data) for n, data in manifest.items()])
+
+
+def _settings_text(s: Settings, names: list[str]) -> str:
+    """The settings that matter to the results made, in words."""
+    parts = []
+    if {"fig6", "fig9", "snapshots"} & set(names):
+        parts.append(f"{s.history_samples} time samples per period")
+    if "fig15" in names:
+        parts.append(f"Fig. 15 at {s.fig15_points} amplitudes")
+    if "curvature" in names:
+        parts.append(f"curvature maps on {s.curvature_points} x {s.curvature_points} shapes")
+    if "animations" in names:
+        parts.append(f"{s.animation_frames} animation frames per period")
+    parts.append(f"figures at {s.dpi} dpi; computed on the {s.backend} backend")
+    return ", ".join(parts) + "."
 
 
 def printed_value(v: float, digits: int = 4) -> str:
@@ -219,6 +252,9 @@ def _order(p: float | None) -> str:
 
 
 _COMPONENTS = (("x_over_l0", "x_f / l0"), ("y_over_l0", "y_f / l0"), ("theta", "theta_f (rad)"))
+
+#: Each gait's main component in Table II: what its type moves (gait 3 mostly turns).
+_MAIN = (("1", "x_over_l0", "x"), ("2", "y_over_l0", "y"), ("3", "theta", "theta"), ("4", "x_over_l0", "x"))
 
 
 class _Note:
@@ -259,9 +295,11 @@ class _Note:
             doc.Heading(1, "Gutman & Or (2016), the simulations reproduced"),
             doc.Paragraph(
                 f"Every number and figure below was computed by purcell {version} through its public API, "
-                f"by `{command}`; rerunning it writes the same files. Beside each result stands what "
-                'Gutman & Or, "Symmetries and gaits for Purcell\'s three-link microswimmer model" (IEEE '
-                "Trans. Robotics, 2016), state. The model, its signs and presets are the project's "
+                f'by `{command}`; rerunning it writes the same files. Where Gutman & Or, "Symmetries and '
+                "gaits for Purcell's three-link microswimmer model\" (IEEE Trans. Robotics, 2016), print "
+                "numbers (Tables I and II), ours stand beside them; the figures are drawn to be set beside "
+                "the paper's, whose plotted values are not printed. The model, its signs and presets are "
+                "the project's "
                 "docs/model.md; the conventions docs/conventions.md."
             ),
             doc.Paragraph(
@@ -278,9 +316,7 @@ class _Note:
                 (
                     f"Contents: {', '.join(RESULTS[n] for n in names)}.",
                     f"Settings: {'quick (fewer points: for tests)' if s.quick else 'full'}; "
-                    f"{s.history_samples} time samples per period, Fig. 15 at {s.fig15_points} amplitudes, "
-                    f"curvature maps on {s.curvature_points} x {s.curvature_points} shapes, "
-                    f"{s.animation_frames} animation frames per period, figures at {s.dpi} dpi.",
+                    + _settings_text(s, names),
                 )
             ),
         ]
@@ -307,10 +343,9 @@ class _Note:
             s = lp.structure
             start = ", ".join(printed_value(math.degrees(v), 3) for v in s.start)
             end = ", ".join(printed_value(math.degrees(v), 3) for v in s.end)
-            rows.append((str(lp.number), s.needs, f"({start}) to ({end}) deg", s.as_dict()["net_motion"]))
-        self.blocks.append(
-            doc.Table(("gait", "swimmer needs", "gamma1 runs from", "net motion"), tuple(rows))
-        )
+            runs = f"({start}) to ({end}) deg" if start != end else f"a closed loop through ({start}) deg"
+            rows.append((str(lp.number), s.needs, runs, s.as_dict()["net_motion"]))
+        self.blocks.append(doc.Table(("gait", "swimmer needs", "gamma1 runs", "net motion"), tuple(rows)))
         self.results["loops"] = [lp.record() for lp in shown]
 
     def _histories(self, key: str, numbers: tuple[int, ...], title: str, caption: str, text: str) -> None:
@@ -338,12 +373,25 @@ class _Note:
             "Time histories of gaits 1-3 (Fig. 6)",
             "x / l0, y / l0 and theta over one period of gaits 1-3 on the prototype (`paper`), "
             "phi0 = 55, 65, 50 deg, T = 4, 8, 8 s, final values annotated (the paper's Fig. 6).",
-            "Gaits 1-3 on the prototype over one period. The end points are Table II's simulation row: "
+            "Gaits 1-3 on the prototype over one period, at the amplitudes and periods of the paper's "
+            "Fig. 6 (the net motion of a period does not depend on the period). The end points are Table "
+            "II's simulation row: "
             "gait 1 moves along its axis only, gait 2 sideways only, gait 3 mostly turns, as the "
             "reflection structures of the previous section say they must.",
         )
 
     def fig9(self) -> None:
+        intrusion = [r.sphere_intrusion() for r in self.runs() if r.number == 5][0]
+        sphere = ""
+        if intrusion is not None and intrusion[0] > 0:
+            sphere = (
+                " On `chlamy` the sphere passes through both joints, and at 80 deg an outer link lies "
+                "partly "
+                f"inside it for {100 * intrusion[0]:.0f}% of the period (a link's closest point "
+                f"{intrusion[1]:.2f} of the radius from the sphere's centre): the model, like the paper's, "
+                "neglects contact and hydrodynamic interaction between bodies, and purcell's collision "
+                "check compares links with links only."
+            )
         self._histories(
             "fig9",
             (4, 5),
@@ -351,10 +399,11 @@ class _Note:
             "x / l0, y / l0 and theta over one period of gait 4 on `sperm` (phi0 = 60 deg) and gait 5 on "
             "`chlamy` (phi0 = 80 deg), T = 8 s, final values annotated (the paper's Fig. 9).",
             "Gait 4 on the head-sphere swimmer (axial symmetry only) and gait 5 on the body-sphere swimmer "
-            "(front-back symmetry only): each cancels the rotation of a period, as Theorems 1-2 say for "
+            "(front-back symmetry only), at the paper's phi0 = 60 and 80 deg: each cancels the rotation of "
+            "a period, as Theorems 1-2 say for "
             "its type, and moves in both x and y. The paper gives no period for Fig. 9: T = 8 s is ours "
             "(the net motion of a period does not depend on it). Our gait-4 loop is not the paper's "
-            "(see the introduction), so its values are not the paper's either.",
+            "(see the introduction), so its values are not the paper's either." + sphere,
         )
 
     def table1(self) -> None:
@@ -366,40 +415,47 @@ class _Note:
             "Each gait scaled to amplitude eps (phi0 in rad) on a swimmer of exactly the symmetry class "
             "its Table I row assumes: gaits 1-3 on `paper`, gait 4 on `sperm`, gait 5 on `chlamy`. "
             "Measured: the slope of a least-squares line through log |value| against log eps over "
-            f"{len(rows[0].result.amplitudes)} amplitudes from "
-            f"{math.degrees(rows[0].result.amplitudes[0]):.2g} to "
-            f"{math.degrees(rows[0].result.amplitudes[-1]):.3g} deg, leaving out values within 100 times "
-            "their rounding floor (± one standard error). Predicted: the leading term `c eps^p` of the "
+            f"{len(rows[0].result.amplitudes)} amplitudes spaced evenly in log from eps = "
+            f"{rows[0].result.amplitudes[0]:.3g} to {rows[0].result.amplitudes[-1]:.3g} rad "
+            f"({math.degrees(rows[0].result.amplitudes[0]):.2g} to "
+            f"{math.degrees(rows[0].result.amplitudes[-1]):.3g} deg), leaving out values within 100 times "
+            "their rounding floor (± one standard error; 'points' counts the values fitted). Predicted: the "
+            "leading term `c eps^p` of the "
             "Taylor expansion of the connection about the straight shape composed through the gait's "
-            "reflection structure (eqs. (26)-(29); `c` in `l0` or rad). The presets start at the "
-            "straight shape, so gait 4's y is of order eps^5 (eps^3 otherwise).",
+            "reflection structure (eqs. (26)-(29); `c` in `l0` or rad). The last column is the paper's "
+            "Table I; our presets start at the straight shape, so gait 4's y is of its order eps^5.",
         )
         table = []
         for row in rows:
             rec = row.record()
             for c in ("x", "y", "theta"):
                 e = rec[c]
+                points = ""
                 if e["measured"] is None:
                     measured = "0 to rounding" if e["vanishes"] else "not measurable"
                 else:
                     err = e["measured_error"]
                     measured = f"{e['measured']:.3f}" + ("" if err is None else f" ± {err:.1g}")
+                points = "" if e["points"] is None else str(e["points"])
                 predicted = (
                     "cancels" if e["predicted"] is None else f"{e['coefficient']:.4g} eps^{e['predicted']}"
                 )
-                table.append(
-                    (str(row.number), row.swimmer_name, c, measured, predicted, _order(e["table_i"]))
-                )
+                paper = _order(e["table_i"])
+                if row.number == 4 and c == "y":
+                    paper = "eps^3 (eps^5 if Phi(0) = 0)"
+                table.append((str(row.number), row.swimmer_name, c, measured, points, predicted, paper))
         self.blocks.append(
             doc.Table(
-                ("gait", "swimmer", "component", "measured slope", "predicted", "Table I"), tuple(table)
+                ("gait", "swimmer", "component", "measured slope", "points", "predicted", "Table I"),
+                tuple(table),
             )
         )
         self._figure(
             figure_scaling([(r.number, r.result, r.prediction) for r in rows]),
             "table1_scaling",
             "|x_f| / l0, |y_f| / l0, |theta_f| against eps on log-log axes: the values (hollow: left out, "
-            "within their rounding floor), the fitted power laws and the predicted c eps^p.",
+            "within their rounding floor), the fitted power laws (solid), the predicted c eps^p (pale "
+            "bands) and Table I's slopes (dashed).",
         )
         self.results["table1"] = {str(r.number): r.record() for r in rows}
 
@@ -452,18 +508,22 @@ class _Note:
                     if agree
                     else "Gaits 1-3 do not all agree with the paper's simulation: see the table.",
                     "Gait 3: our y is negative, the table prints it positive; no reflection, swap or "
-                    "reversal of the loop gives (+, +, +) in the paper's conventions, so the table's sign "
-                    "follows a convention its text does not state. Magnitudes are compared.",
+                    "reversal of the loop gives (+, +, +) in the conventions of docs/model.md (those of the "
+                    "paper's text), so the table's sign follows a convention the text does not state. "
+                    "Magnitudes are compared.",
                     f"Gait 4: ours gives x / l0 = {printed_value(g4['x_over_l0'])}, y / l0 = "
-                    f"{printed_value(g4['y_over_l0'])} against the paper's 0.0606 and 1.793e-4: our "
+                    f"{printed_value(g4['y_over_l0'])} against the paper's "
+                    f"{printed_value(table['4']['paper']['x_over_l0'])} and "
+                    f"{printed_value(table['4']['paper']['y_over_l0'])}: our "
                     "preset is two triangles through the origin, not the paper's exact skewed "
                     "figure-eight of Fig. 9(a), which its text does not give. The value is shown as ours, "
                     "not tuned to the paper's.",
-                    "The experiment lies "
-                    + ", ".join(f"{table[k]['sigmas']['x_over_l0']:.1f}" for k in table)
-                    + " of its standard deviations from our |x / l0| for gaits 1-4 (magnitudes, as the "
-                    "table prints them): the model and the robot differ well beyond the scatter of the "
-                    "robot's periods.",
+                    "Our simulation lies "
+                    + ", ".join(
+                        f"{table[k]['sigmas'][main]:.1f} (gait {k}, {label})" for k, main, label in _MAIN
+                    )
+                    + " of the experiment's standard deviations from its mean in each gait's main "
+                    "component (magnitudes, as the table prints them).",
                 )
             )
         )
@@ -495,7 +555,9 @@ class _Note:
             f"forward motion is at phi0 = {math.degrees(result.peak):.1f} deg (x / l0 = "
             f"{printed_value(float(result.x_over_l0[result.phi0 == result.peak][0]))}), on a grid of "
             f"{self.settings.fig15_points} amplitudes. The direction reverses at {reversal}, beyond the "
-            "collision, where the model still runs but the robot cannot go.",
+            "collision, where the model still runs but the robot cannot go. The paper's Fig. 15 plots "
+            "the 5 deg steps of its range beside the experiment without printing the values: the table "
+            "gives ours, to set beside its figure.",
         )
         self.blocks.append(
             doc.Table(
@@ -518,7 +580,9 @@ class _Note:
 
         self._section(
             "The swimmers over a period",
-            "Each gait on its swimmer (as in Figs. 6 and 9), drawn at instants of one period with the "
+            "Each gait on its swimmer (as in Figs. 6 and 9), drawn at the start and the end of one period "
+            "and at the middles of its quarters (t = T/8, 3T/8, 5T/8, 7T/8: at the quarters themselves "
+            "gaits 2 and 3 pass through the straight shape, and the outlines would coincide), with the "
             "path of the middle link's centre.",
         )
         runs = self.runs()
@@ -552,6 +616,7 @@ class _Note:
 
         from .._history import trajectory
         from ..plot._animation import animation_bytes
+        from ..plot._paper import GAIT_COLORS
 
         kinds = ["gif"] + (["mp4"] if shutil.which("ffmpeg") else [])
         self._section(
@@ -571,7 +636,14 @@ class _Note:
             )
             for kind in kinds:
                 name = f"animations/gait{r.number}_{r.swimmer_name}.{kind}"
-                self.files[name] = animation_bytes(r.swimmer, r.path, history, kind=kind)
+                self.files[name] = animation_bytes(
+                    r.swimmer,
+                    r.path,
+                    history,
+                    kind=kind,
+                    color=GAIT_COLORS[r.number],
+                    title=f"gait {r.number} on swimmer '{r.swimmer_name}', phi0 = {r.phi0_deg:g} deg",
+                )
             gif = f"animations/gait{r.number}_{r.swimmer_name}.gif"
             (self.stage / "animations").mkdir(exist_ok=True)
             (self.stage / gif).write_bytes(self.files[gif])
@@ -582,12 +654,21 @@ class _Note:
             )
         self.results["animations"] = sorted(n for n in self.files if n.startswith("animations/"))
 
-    def finish(self) -> None:
+    def finish(self, names: list[str]) -> None:
+        keys = [f"`{n}`" for n in names if n in self.results]
+        where = (
+            ["the figures are in `figures/` as PNG and PDF"]
+            if any(n.startswith("figures/") for n in self.files)
+            else []
+        )
+        if "animations" in names:
+            where.append("the animations in `animations/`")
         self.blocks += [
             doc.Heading(2, "Files"),
             doc.Paragraph(
-                "`results.json` holds every number above at full precision (Table II as `table2`, Table I "
-                "as `table1`, Fig. 15 as `fig15`, with the settings and the package version); the figures "
-                "are in `figures/` as PNG and PDF, the animations in `animations/`."
+                "`results.json` holds every number above at full precision"
+                + (f" ({', '.join(keys)})" if keys else "")
+                + ", with the settings and the package version"
+                + (f"; {', '.join(where)}." if where else ".")
             ),
         ]

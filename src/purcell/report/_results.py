@@ -144,7 +144,7 @@ class Fig15:
 
     def record(self) -> dict:
         return {
-            "phi0_deg": np.degrees(self.phi0).tolist(),
+            "phi0_deg": np.round(np.degrees(self.phi0), 10).tolist(),  # 1.5, not 1.5000000000000002
             "x_over_l0": self.x_over_l0.tolist(),
             "clash_deg": None if self.clash is None else math.degrees(self.clash),
             "peak_deg": math.degrees(self.peak),
@@ -158,7 +158,7 @@ def fig15(swimmer_name: str = "paper", *, points: int = 359, backend: str | None
     (``backend``: that of :func:`purcell.amplitude_sweep`)."""
     swimmer = swimmer_preset(swimmer_name)
     clash = first_clash_amplitude(swimmer, 1)
-    phi0 = np.linspace(math.radians(1.0), math.pi, points)
+    phi0 = np.radians(np.linspace(1.0, 180.0, points))
     _budget.progress(f"Fig. 15: the square gait at {points} amplitudes")
     x = amplitude_sweep(swimmer, 1, phi0, backend=backend)[:, 0] / swimmer.l0
     reachable = np.ones_like(phi0, dtype=bool) if clash is None else phi0 < clash
@@ -207,6 +207,28 @@ class Run:
     path: ShapePath
     trajectory: Trajectory
 
+    def sphere_intrusion(self) -> tuple[float, float] | None:
+        """Where an outer link passes into a sphere of the swimmer (the model neglects contact between
+        bodies): the fraction of the period's samples at which one does, and the closest a link comes to
+        a sphere's centre, over its radius; ``None`` for a swimmer without spheres."""
+        if not self.swimmer.spheres:
+            return None
+        from .._geometry import outline
+
+        t = self.trajectory
+        o = outline(self.swimmer, t.shape, t.pose)
+        s = np.linspace(0.0, 1.0, 101)[
+            1:-1
+        ]  # along each link, its ends left out (a joint may be on a sphere)
+        closest = np.full(len(t.time), np.inf)
+        for k in (1, 2):
+            a, b = o.links[:, k, 0], o.links[:, k, 1]
+            points = a[:, None, :] + (b - a)[:, None, :] * s[None, :, None]
+            for j, r in enumerate(o.radii):
+                d = np.linalg.norm(points - o.spheres[:, None, j, :], axis=-1).min(axis=1) / r
+                closest = np.minimum(closest, d)
+        return float(np.mean(closest < 1.0)), float(closest.min())
+
     def record(self) -> dict:
         net, l0 = self.trajectory.net, self.swimmer.l0
         return {
@@ -249,10 +271,13 @@ class ScalingRow:
             out[c.name] = {
                 "measured": None if fit is None else fit.exponent,
                 "measured_error": None if fit is None else _finite(fit.exponent_error),
+                "points": None if fit is None else fit.points,
                 "vanishes": c.vanishes,
                 "predicted": None if lead is None else lead[0],
                 "coefficient": None if lead is None else lead[1] / unit,
-                "table_i": TABLE_I[self.number][c.name],
+                "table_i": None
+                if TABLE_I[self.number][c.name] is None
+                else int(TABLE_I[self.number][c.name]),
             }
         return out
 

@@ -1,0 +1,186 @@
+"""Figures of a tracked experiment, like the paper's Figs. 11-14 (:func:`purcell.tracking.track`).
+
+(a) the pose against time, with the periods marked; (b) the net motion of each period against its
+number, the means in the labels; (c) the swimmer in the plane once per period; (d) with end markers,
+the executed loop in shape space over the commanded gait. Lengths in metres, as the take's record.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._motion import _plain_ticks, number, plot_gait
+
+__all__ = ["figure_track_history", "figure_track_periods", "figure_track_snapshots", "figure_track_shape"]
+
+
+def _figure(width: float, height: float):
+    from matplotlib.figure import Figure
+
+    return Figure(figsize=(width, height), layout="constrained")
+
+
+def _shade_unused(ax, track) -> None:
+    """Grey bands over the periods not used, red ones over the gaps left unfilled."""
+    m = track.motion
+    for p in m.periods:
+        if not p.usable:
+            ax.axvspan(p.start_s, p.start_s + m.period, color="0.85", zorder=0, lw=0)
+    for g in track.cleaned.gaps:
+        if not g.filled:
+            ax.axvspan(g.start_s, g.end_s + 1 / track.cleaned.rate, color="C3", alpha=0.25, zorder=0, lw=0)
+
+
+def figure_track_history(track):
+    """(a) ``x``, ``y`` (m) and ``theta`` (rad) of the middle link against time, the start of every
+    period marked, periods not used shaded grey and unfilled gaps red."""
+    from matplotlib.patches import Patch
+
+    fig = _figure(9.0, 6.4)
+    axes = fig.subplots(3, 1, sharex=True)
+    c, m = track.cleaned, track.motion
+    labels = ("x (m)", "y (m)", r"$\theta$ (rad)")
+    boundaries = m.start + m.period * np.arange(len(m.periods) + 1)
+    for k, (ax, label) in enumerate(zip(axes, labels)):
+        ax.plot(c.time, c.pose[:, k], color=f"C{k}", lw=1.2)
+        for b in boundaries:
+            ax.axvline(b, color="0.6", lw=0.7, ls=":", zorder=0)
+        _shade_unused(ax, track)
+        ax.set_ylabel(label)
+        _plain_ticks(ax)
+    axes[-1].set_xlabel("t (s)")
+    axes[0].set_xlim(c.time[0], c.time[-1])
+    handles = [
+        Patch(
+            color="0.6",
+            label=f"period boundaries (T = {number(m.period)} s from {number(m.start)} s)",
+            fill=False,
+            ls=":",
+        ),
+        Patch(color="0.85", label="periods not used"),
+        Patch(color="C3", alpha=0.25, label="gaps left unfilled"),
+    ]
+    fig.legend(handles=handles, loc="outside upper center", ncols=3, fontsize="small", frameon=False)
+    return fig
+
+
+def figure_track_periods(track):
+    """(b) the net motion of each period against its number ``k``, mean and standard deviation in the
+    labels; hollow markers for periods not used; the simulation as a dashed line when compared."""
+    fig = _figure(9.0, 6.4)
+    axes = fig.subplots(3, 1, sharex=True)
+    m = track.motion
+    names = ("x", "y", "theta")
+    units = ("m", "m", "rad")
+    cmp_ = track.comparison
+    for i, (ax, name, unit) in enumerate(zip(axes, names, units)):
+        known = [p for p in m.periods if p.x is not None]
+        used = [p for p in known if p.usable]
+        other = [p for p in known if not p.usable]
+        values = {p.k: getattr(p, name) for p in known}
+        ax.plot([p.k for p in used], [values[p.k] for p in used], "o-", color=f"C{i}", ms=5, lw=1)
+        if other:
+            ax.plot(
+                [p.k for p in other],
+                [values[p.k] for p in other],
+                "o",
+                mfc="white",
+                color=f"C{i}",
+                ms=5,
+                label="not used (a gap)",
+            )
+        mean, std = m.mean[name], m.std[name]
+        ax.axhline(mean, color=f"C{i}", lw=0.8, alpha=0.6)
+        ax.axhspan(mean - std, mean + std, color=f"C{i}", alpha=0.12, lw=0)
+        symbol = r"\theta" if name == "theta" else name
+        ax.set_ylabel(rf"${symbol}_k$ ({unit})")
+        ax.set_title(
+            f"mean {number(mean)} {unit}, std {number(std)} {unit} over {len(used)} periods",
+            fontsize="small",
+            loc="left",
+        )
+        if cmp_ is not None:
+            scale = 1.0 if name == "theta" else cmp_.l0_m
+            key = "theta" if name == "theta" else f"{name}_over_l0"
+            ax.axhline(cmp_.simulated[key] * scale, color="k", ls="--", lw=1, label="simulated")
+        if other or cmp_ is not None:
+            ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
+        _plain_ticks(ax)
+    axes[-1].set_xlabel("period k")
+    axes[-1].xaxis.get_major_locator().set_params(integer=True)
+    return fig
+
+
+def figure_track_snapshots(track):
+    """(c) the middle link (and, with end markers, the outer links) at the start of every period, pale
+    to dark, and the path of the middle link's centre, in the plane (m, equal scales)."""
+    from .._geometry import outline
+    from .._swimmer import Swimmer
+
+    fig = _figure(9.0, 5.2)
+    ax = fig.subplots()
+    c, m = track.cleaned, track.motion
+    ax.plot(c.pose[:, 0], c.pose[:, 1], color="C1", lw=1.0, label="path of the middle link's centre")
+    times = m.start + m.period * np.arange(len(m.periods) + 1)
+    idx = np.clip(np.searchsorted(c.time, times), 0, len(c.time) - 1)
+    lengths = track.link_lengths
+    n = len(idx)
+    for j, i in enumerate(idx):
+        pose = c.pose[i]
+        if not np.all(np.isfinite(pose)):
+            continue
+        shade = str(0.7 * (1 - j / max(n - 1, 1)))
+        label = "at the start of each period (pale: first)" if j == n - 1 else None
+        if (
+            lengths is not None
+            and len(lengths) == 3
+            and track.shape is not None
+            and np.all(np.isfinite(track.shape.pose[i]))
+        ):
+            swimmer = Swimmer((lengths[1], lengths[0], lengths[2]), 1e-3 * lengths[1])
+            o = outline(swimmer, track.shape.pose[i], pose)
+            for k, link in enumerate(o.links):
+                ax.plot(link[:, 0], link[:, 1], color=shade, lw=2.2, label=label if k == 0 else None)
+        else:
+            half = 0.5 * (
+                lengths[0] if lengths else 0.05 * max(np.ptp(c.pose[:, 0][np.isfinite(c.pose[:, 0])]), 1e-3)
+            )
+            d = half * np.array([np.cos(pose[2]), np.sin(pose[2])])
+            ax.plot(
+                [pose[0] - d[0], pose[0] + d[0]],
+                [pose[1] - d[1], pose[1] + d[1]],
+                color=shade,
+                lw=2.5,
+                label=label,
+            )
+            ax.plot(pose[0] + d[0], pose[1] + d[1], "o", color=shade, ms=3)
+    ax.set(
+        xlabel="x (m)",
+        ylabel="y (m)",
+        title=f"{track.info.take_name or track.info.path}: the swimmer once a period",
+    )
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
+    _plain_ticks(ax)
+    return fig
+
+
+def figure_track_shape(track, gait=None):
+    """(d) the executed loop ``(phi1, phi2)`` (deg, from the end markers) over the commanded ``gait``."""
+    fig = _figure(6.4, 6.0)
+    ax = fig.subplots()
+    if gait is not None:
+        plot_gait(gait, ax, color="k")
+    phi = np.degrees(track.shape.pose)
+    ax.plot(phi[:, 0], phi[:, 1], color="C3", lw=0.8, alpha=0.8, label="executed (end markers)")
+    finite = phi[np.all(np.isfinite(phi), axis=1)]
+    lim = max(float(np.max(np.abs(finite))) * 1.15 if len(finite) else 1.0, *(np.abs(ax.get_xlim())))
+    ax.set(
+        xlim=(-lim, lim), ylim=(-lim, lim), xlabel=r"$\phi_1$ (deg)", ylabel=r"$\phi_2$ (deg)", aspect="equal"
+    )
+    ax.set_title(
+        "executed shape" + (f" over the commanded gait ({gait.name})" if gait is not None else ""),
+        fontsize="medium",
+    )
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncols=3, fontsize="small", frameon=False)
+    return fig

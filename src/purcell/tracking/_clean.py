@@ -1,0 +1,148 @@
+"""Cleaning a tracked pose: every frame on one grid, short gaps filled, long ones kept and reported, and
+the paper's moving average (docs/tracking.md, "Cleaning").
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._errors import DataError
+
+__all__ = ["Gap", "Cleaned", "clean"]
+
+#: The most frames a take may span (frame jumps included): 10^8 frames is 11 days at 100 Hz.
+MAX_FRAMES = 100_000_000
+
+
+@dataclass(frozen=True)
+class Gap:
+    """A run of frames without a pose: missing from the file (a frame jump) or with an empty cell.
+
+    ``filled``: at most ``max_gap`` frames long with a sample on both sides, interpolated linearly;
+    otherwise left empty, and the periods it touches are not used.
+    """
+
+    first_frame: int
+    last_frame: int
+    start_s: float
+    end_s: float
+    filled: bool
+
+    @property
+    def frames(self) -> int:
+        return self.last_frame - self.first_frame + 1
+
+    def record(self) -> dict:
+        return {
+            "first_frame": self.first_frame,
+            "last_frame": self.last_frame,
+            "frames": self.frames,
+            "start_s": self.start_s,
+            "end_s": self.end_s,
+            "filled": self.filled,
+        }
+
+
+@dataclass(frozen=True)
+class Cleaned:
+    """A pose on every frame from the first to the last: ``time`` (s from the first frame), ``pose``
+    ``(n, 3)`` (NaN inside unfilled gaps), the frame numbers, the gaps and the smoothing window."""
+
+    frames: np.ndarray
+    time: np.ndarray
+    pose: np.ndarray
+    gaps: tuple[Gap, ...]
+    window: int
+    rate: float
+
+
+def clean(
+    frames: np.ndarray, values: np.ndarray, rate: float, *, max_gap: int = 10, window: int = 5
+) -> Cleaned:
+    """Put ``values`` ``(m, k)`` sampled at integer ``frames`` on every frame, fill gaps of at most
+    ``max_gap`` frames, and smooth with a centred moving average of ``window`` frames (1: none).
+
+    Parameters
+    ----------
+    frames : ndarray of int, shape (m,)
+        Increasing frame numbers (a trimmed take may jump).
+    values : ndarray, shape (m, k)
+        NaN where a sample is missing (a row is missing as a whole when any of its values is).
+    rate : float
+        Frames a second.
+    max_gap : int, default 10
+        The longest gap (in frames) interpolated.
+    window : int, default 5
+        Odd, at least 1. Near the ends of the take the window is cut short; next to an unfilled gap the
+        average is not taken (NaN), so that no average mixes the two sides of a gap.
+
+    Raises
+    ------
+    DataError
+        Frames not increasing, a non-positive rate, an even window.
+    """
+    frames = np.asarray(frames, dtype=np.int64)
+    values = np.asarray(values, dtype=float)
+    if not (np.isfinite(rate) and rate > 0):
+        raise DataError(f"the frame rate must be positive, got {rate!r}")
+    if window < 1 or window % 2 == 0:
+        raise DataError(f"--smooth {window}: give an odd number of frames, at least 1 (1: no smoothing)")
+    if max_gap < 0:
+        raise DataError(f"--max-gap {max_gap}: give a number of frames, at least 0")
+    if len(frames) < 2:
+        raise DataError(
+            f"the take has {len(frames)} frame{'s' if len(frames) != 1 else ''}: too few to track"
+        )
+    steps = np.diff(frames)
+    if np.any(steps <= 0):
+        k = int(np.argmax(steps <= 0))
+        raise DataError(f"the frame numbers do not increase: frame {frames[k + 1]} follows frame {frames[k]}")
+    span = int(frames[-1] - frames[0]) + 1
+    if span > MAX_FRAMES:
+        raise DataError(
+            f"the take spans {span:,} frames (from {frames[0]} to {frames[-1]}), more than {MAX_FRAMES:,}"
+        )
+    grid = np.full((span, values.shape[1]), np.nan)
+    grid[frames - frames[0]] = values
+    missing = ~np.all(np.isfinite(grid), axis=1)
+    grid[missing] = np.nan
+    every = np.arange(frames[0], frames[-1] + 1)
+    time = (every - every[0]) / rate
+    gaps = []
+    for first, last in _runs(missing):
+        inside = first > 0 and last < span - 1
+        filled = inside and (last - first + 1) <= max_gap
+        if filled:
+            for c in range(grid.shape[1]):
+                grid[first : last + 1, c] = np.interp(
+                    time[first : last + 1], time[[first - 1, last + 1]], grid[[first - 1, last + 1], c]
+                )
+        gaps.append(Gap(int(every[first]), int(every[last]), float(time[first]), float(time[last]), filled))
+    return Cleaned(every, time, _moving_average(grid, window), tuple(gaps), window, float(rate))
+
+
+def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    """``(first, last)`` index of each run of True in ``mask``."""
+    edges = np.diff(np.concatenate([[0], mask.astype(np.int8), [0]]))
+    starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1
+    return list(zip(starts.tolist(), ends.tolist()))
+
+
+def _moving_average(values: np.ndarray, window: int) -> np.ndarray:
+    """Centred moving average over ``window`` samples, cut short at the ends, NaN next to a gap."""
+    if window == 1:
+        return values
+    half = window // 2
+    n = len(values)
+    ok = np.isfinite(values)
+    filled = np.where(ok, values, 0.0)
+    total = np.concatenate([np.zeros((1, values.shape[1])), np.cumsum(filled, axis=0)])
+    count = np.concatenate([np.zeros((1, values.shape[1])), np.cumsum(ok, axis=0)])
+    lo = np.clip(np.arange(n) - half, 0, n)
+    hi = np.clip(np.arange(n) + half + 1, 0, n)
+    sums, counts = total[hi] - total[lo], count[hi] - count[lo]
+    complete = counts == (hi - lo)[:, None]  # no missing sample inside the window
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(complete, sums / counts, np.nan)
