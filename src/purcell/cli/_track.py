@@ -193,6 +193,8 @@ def _track(args: argparse.Namespace, out: io.TextIOBase) -> Report:
     info = read_info(args.file)
     if args.list:
         return _listing(info, summary(info))
+    if args.smooth % 2 == 0:
+        raise DataError(f"--smooth {args.smooth}: give an odd number of frames, at least 1 (1: no smoothing)")
     if args.period is None:
         raise DataError(
             "--period T is needed (the gait's period, seconds), or --list to see what the file holds"
@@ -255,8 +257,20 @@ def _track(args: argparse.Namespace, out: io.TextIOBase) -> Report:
 
     def text(stream) -> None:
         _print_track(result, stream)
+        if args.plot is not None:
+            print(
+                f"figures written to {args.plot}: " + ", ".join(Path(f).name for f in record["figures"]),
+                file=stream,
+            )
+        if args.csv is not None:
+            print(f"the cleaned pose per frame written to {args.csv}", file=stream)
 
     return Report("track", record, text, swimmer, choice, units={"x": "m", "y": "m", "theta": "rad"})
+
+
+def _shown(v: float, digits: int = 4) -> str:
+    """A simulated value: zero to rounding (below 1e-12) as 0."""
+    return "0" if abs(v) < 1e-12 else f"{v:.{digits}g}"
 
 
 def _check_folder(folder: str) -> None:
@@ -358,34 +372,55 @@ def _print_track(result, stream) -> None:
             sig = cmp_.sigmas[k]
             apart = "std 0" if sig is None else f"{sig:.2g} std apart"
             print(
-                f"  {label:<6} simulated {cmp_.simulated[k]:>10.4g}   measured {cmp_.mean[k]:>10.4g} +- "
+                f"  {label:<6} simulated {_shown(cmp_.simulated[k]):>10}   measured {cmp_.mean[k]:>10.4g} +- "
                 f"{cmp_.std[k]:.2g}   ({apart})",
                 file=stream,
             )
 
 
 def _listing(info, found: dict) -> Report:
+    """``purcell track FILE --list``: what the take holds, item by item."""
+    kinds = (
+        ("Rigid Body", "rigid bodies"),
+        ("Rigid Body Marker", "rigid-body markers"),
+        ("Marker", "markers"),
+    )
+
     def text(stream) -> None:
         version = f" {info.format_version}" if info.format_version else ""
-        print(f"file     {info.path} ({info.format}{version})", file=stream)
-        for key in ("take_name", "frame_rate", "length_unit", "rotation_type"):
-            value = getattr(info, key, None)
-            if value is not None:
-                print(f"{key.replace('_', ' '):<9}{value}", file=stream)
-        for key, value in found.items():
-            if isinstance(value, dict):
-                print(f"{key}:", file=stream)
-                for name, v in value.items():
-                    print(f"  {name}: {v}", file=stream)
-            elif isinstance(value, list | tuple) and value and isinstance(value[0], list | tuple):
-                print(
-                    f"{key}: "
-                    + ", ".join(str(tuple(v)) for v in value[:10])
-                    + (" ..." if len(value) > 10 else ""),
-                    file=stream,
-                )
-            else:
-                print(f"{key}: {value}", file=stream)
+        take = f", take {info.take_name!r}" if info.take_name else ""
+        print(f"file     {info.path}", file=stream)
+        print(f"format   {info.format}{version}{take}", file=stream)
+        rate = f"{found['rate']:g} Hz" if found.get("rate") else "no frame rate"
+        jumps = found.get("jumps", 0)
+        jump_text = (
+            "no frame jumps"
+            if not jumps
+            else f"{jumps} frame jumps ({found['missing_frames']:,} frames missing)"
+        )
+        print(
+            f"frames   {found['frames']:,} ({found['first_frame']} to {found['last_frame']}), {rate}, "
+            f"{found['duration_s']:.6g} s; {jump_text}",
+            file=stream,
+        )
+        rotation = f"; rotations {info.rotation_type}" if info.rotation_type else ""
+        print(f"lengths  {info.length_unit} (x {info.to_metres:g} to metres){rotation}", file=stream)
+        items = found.get("items", [])
+        shown_types = {t for t, _ in kinds}
+        groups = list(kinds) + [
+            (t, t) for t in dict.fromkeys(i["type"] for i in items) if t not in shown_types
+        ]
+        for type_, title in groups:
+            group = [i for i in items if i["type"] == type_]
+            if not group:
+                continue
+            print(f"{title} ({len(group)}):", file=stream)
+            width = max(len(i["name"]) for i in group)
+            for i in group:
+                gaps = i["rows_with_gaps"]
+                seen = "in every frame" if not gaps else f"{gaps:,} of {found['frames']:,} frames with gaps"
+                seen = "in no frame" if gaps == found["frames"] else seen
+                print(f"  {i['name']:<{width}}  {seen}", file=stream)
 
     return Report("track", {"list": found}, text, units={})
 
@@ -440,9 +475,8 @@ def _synth(args: argparse.Namespace, out: io.TextIOBase) -> Report:
             file=stream,
         )
         print(
-            f"its net motion per period, from the gait's start: x = {truth['x']:.6g} m, y = "
-            f"{truth['y']:.6g} m, "
-            f"theta = {truth['theta']:.6g} rad",
+            f"its net motion per period, from the gait's start: x = {_shown(truth['x'], 6)} m, "
+            f"y = {_shown(truth['y'], 6)} m, theta = {_shown(truth['theta'], 6)} rad",
             file=stream,
         )
         print(

@@ -98,8 +98,8 @@ def per_period(cleaned: Cleaned, period: float, start: float = 0.0) -> PeriodMot
     if len(used) < 2:
         raise DataError(
             f"{len(used)} whole usable period{'s' if len(used) != 1 else ''} of {period:g} s from "
-            f"--start {start:g} s in this take ({count} whole, the others touched by gaps): at least 2 are "
-            "needed for a mean and a standard deviation"
+            f"--start {start:g} s in this take ({count} whole, {count - len(used)} of them touched by gaps): "
+            "at least 2 are needed for a mean and a standard deviation"
         )
     names = ("x", "y", "theta")
     mean = {n: float(v) for n, v in zip(names, used.mean(axis=0))}

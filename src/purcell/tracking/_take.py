@@ -193,7 +193,8 @@ class TakeInfo:
         noun = type_.lower() if type_ else "column"
         if not mine:
             there = self.items(type_)
-            held = f"it holds: {listing(there)}" if there else f"it holds no {noun}s"
+            plural = noun[:-1] + "ies" if noun.endswith("y") else noun + "s"
+            held = f"it holds: {listing(there)}" if there else f"it holds no {plural}"
             other = sorted({c.type for c in self.columns if c.name == name})
             also = f" ({name!r} is a {' and a '.join(t.lower() for t in other)})" if other else ""
             raise DataError(f"no {noun} {name!r} in {self.file_name}{also}; {held}")

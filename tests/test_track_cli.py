@@ -1,0 +1,235 @@
+"""``purcell synth`` and ``purcell track`` end to end: a simulated take recovered, the real Motive
+exports read and tracked (checked against the file's own cells, read here with the csv module), and
+every refusal one line."""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+from scipy.spatial.transform import Rotation
+
+import purcell as pc
+from clitools import PNG_MAGIC, assert_refused, run, run_json
+from purcell.tracking import clean, pose_from_markers, synthetic_take
+from purcell.tracking._track import estimate_start
+
+MOTIVE = Path(__file__).resolve().parents[2] / "shared" / "data" / "motive"
+OLD = MOTIVE / "hmv-s16_sample_optitrack_take.csv"  # format 1.21: a rigid body, 120 Hz, metres, CRLF
+NEW = MOTIVE / "ha5dzs_test_markers_enabled.csv"  # format 1.23: 18 unlabeled markers, 360 Hz, mm
+real = pytest.mark.skipif(not OLD.exists(), reason="the real Motive exports are not beside the checkout")
+
+
+def test_a_synthetic_take_is_tracked_back_to_the_simulated_motion(capsys, tmp_path):
+    take = tmp_path / "t.csv"
+    made = run_json(
+        capsys, "synth", "--gait", "1", "--amplitude", "55", "--period", "16", "--periods", "4", "--out", take
+    )
+    assert made["frames"] == 4 * 1600 + 1 and made["markers"] == ["J1", "J2"]
+    got = run_json(
+        capsys, "track", take, "--period", "16", "--markers", "J1,J2", "--start", "0", "--smooth", "1"
+    )
+    assert got["usable_periods"] == 4 and got["units"] == "m" and got["frame_rate"] == 100
+    for c in ("x", "y", "theta"):
+        # the take's cells are printed to the micrometre: the motion comes back to that
+        assert got["mean"][c] == pytest.approx(made["per_period"][c], abs=2e-6), c
+    net = pc.net_motion(pc.PAPER, pc.gait_preset(1, math.radians(55)))
+    assert got["mean"]["x"] == pytest.approx(net.x * 0.01, abs=2e-6)  # cm -> m
+
+
+def test_noise_lost_samples_and_a_gap_are_handled_and_reported(capsys, tmp_path):
+    take = tmp_path / "t.csv"
+    run_json(
+        capsys, "synth", "--gait", "2", "--period", "8", "--periods", "8", "--noise", "0.3",
+        "--dropout", "0.02", "--gap-frames", "200", "--seed", "4", "--out", take,
+    )  # fmt: skip
+    got = run_json(
+        capsys, "track", take, "--period", "8", "--markers", "J1,J2", "--start", "0",
+        "--compare-swimmer", "paper", "--compare-gait", "2",
+    )  # fmt: skip
+    left = [g for g in got["gaps"] if not g["filled"]]
+    assert len(left) == 1 and left[0]["frames"] == 200
+    unused = [p["k"] for p in got["periods"] if not p["usable"]]
+    assert 1 <= len(unused) <= 2 and got["usable_periods"] == 8 - len(unused)
+    cmp_ = got["comparison"]
+    n = got["usable_periods"]
+    for key in ("x_over_l0", "y_over_l0", "theta"):
+        assert abs(cmp_["mean"][key] - cmp_["simulated"][key]) < 4 * cmp_["std"][key] / math.sqrt(n) + 1e-5
+
+
+def test_the_start_is_found_from_the_executed_shape():
+    """A take cut 5.3 s into an 8 s gait: the gait next starts 2.7 s into it."""
+    gait = pc.gait_preset(3, math.radians(50))
+    t = synthetic_take(pc.PAPER, gait, period=8.0, periods=4, rate=100.0, noise=2e-4, ends=True, seed=2)
+    from purcell.tracking import shape_from_markers
+
+    shape = shape_from_markers(*(t.markers[k] for k in ("F", "J1", "J2", "B")))
+    cleaned = clean(t.frames[530:], shape[530:], t.rate)
+    start, rms = estimate_start(cleaned, gait, 8.0)
+    assert start == pytest.approx(2.7, abs=0.011) and rms < math.radians(1)
+
+
+def test_end_markers_give_the_executed_shape_and_every_figure(capsys, tmp_path):
+    take = tmp_path / "t.csv"
+    run_json(
+        capsys,
+        "synth",
+        "--gait",
+        "4",
+        "--swimmer",
+        "sperm",
+        "--period",
+        "8",
+        "--periods",
+        "3",
+        "--end-markers",
+        "--out",
+        take,
+    )
+    got = run_json(
+        capsys, "track", take, "--period", "8", "--markers", "J1,J2", "--end-markers", "F,B",
+        "--compare-swimmer", "sperm", "--compare-gait", "4", "--csv", tmp_path / "pose.csv",
+        "--plot", tmp_path / "figs",
+    )  # fmt: skip
+    assert got["start_from"] == "estimated" and got["start_s"] == pytest.approx(0.0, abs=0.011)
+    names = sorted(Path(f).name for f in got["figures"])
+    assert names == ["history.png", "periods.png", "shape.png", "snapshots.png"]
+    for f in got["figures"]:
+        assert Path(f).read_bytes()[:8] == PNG_MAGIC
+        with Image.open(f) as im:
+            assert im.size[0] > 400
+    rows = list(csv.reader((tmp_path / "pose.csv").open()))
+    assert rows[0] == ["t_s", "frame", "x_m", "y_m", "theta_rad", "phi1_rad", "phi2_rad"]
+    assert len(rows) == 1 + 3 * 800 + 1
+    phi = np.array([[float(r[5]), float(r[6])] for r in rows[1:] if r[5]])
+    assert np.abs(phi).max() == pytest.approx(math.radians(50), abs=1e-3)  # the gait's amplitude
+
+
+@real
+def test_the_real_exports_are_listed(capsys):
+    old = run_json(capsys, "track", OLD, "--list")["list"]
+    assert old["format_version"] == "1.21" and old["rate"] == 120 and old["frames"] == 250
+    assert [i["name"] for i in old["items"] if i["type"] == "Rigid Body"] == ["Rigid Body 1"]
+    new = run_json(capsys, "track", NEW, "--list")["list"]
+    assert new["format_version"] == "1.23" and new["rate"] == 360 and new["to_metres"] == 0.001
+    assert len([i for i in new["items"] if i["type"] == "Marker"]) == 18
+    code, out, _ = run(capsys, "track", NEW, "--list")
+    assert code == 0 and "markers (18):" in out and "Unlabeled 1053" in out
+
+
+def _cells(path: Path) -> list[list[str]]:
+    with path.open(newline="") as f:
+        rows = list(csv.reader(f))
+    first = next(i for i, r in enumerate(rows) if r and r[0] == "Frame")
+    return rows[first + 1 :]
+
+
+@real
+def test_a_real_rigid_body_is_tracked_as_its_cells_say(capsys):
+    """The first period of the 1.21 take's rigid body, from its raw cells: position X, Z and the yaw of
+    its quaternion about Y, composed by hand as A(q0)^-1 A(q1)."""
+    got = run_json(capsys, "track", OLD, "--period", "0.5", "--rigid-body", "Rigid Body 1", "--smooth", "1")
+    rows = _cells(OLD)
+
+    def pose(row):
+        qx, qy, qz, qw, x, y, z = (float(v) for v in row[2:9])
+        heading = Rotation.from_quat([qx, qy, qz, qw]).apply([1.0, 0.0, 0.0])
+        return x, -z, math.atan2(-heading[2], heading[0])
+
+    (x0, y0, t0), (x1, y1, t1) = pose(rows[0]), pose(rows[60])  # 0.5 s at 120 Hz
+    c, s = math.cos(t0), math.sin(t0)
+    expected = (c * (x1 - x0) + s * (y1 - y0), -s * (x1 - x0) + c * (y1 - y0), t1 - t0)
+    first = got["periods"][0]
+    assert (first["x"], first["y"], first["theta"]) == pytest.approx(expected, abs=1e-12)
+    assert len(got["periods"]) == 4 and got["gaps"] == []
+
+
+@real
+def test_real_markers_in_millimetres_are_read_as_metres(capsys):
+    got = run_json(
+        capsys, "track", NEW, "--period", "1", "--markers", "Unlabeled 1036,Unlabeled 1037", "--smooth", "1"
+    )
+    rows = _cells(NEW)
+    j1 = np.array([[float(v) for v in r[2:5]] for r in rows[:361]]) / 1000
+    j2 = np.array([[float(v) for v in r[5:8]] for r in rows[:361]]) / 1000
+    pose = pose_from_markers(j1, j2)
+    a, b = pose[0], pose[360]
+    c, s = math.cos(a[2]), math.sin(a[2])
+    expected = (c * (b[0] - a[0]) + s * (b[1] - a[1]), -s * (b[0] - a[0]) + c * (b[1] - a[1]), b[2] - a[2])
+    first = got["periods"][0]
+    assert (first["x"], first["y"], first["theta"]) == pytest.approx(expected, abs=1e-12)
+
+
+def test_a_plain_csv_of_poses_in_cm(capsys, tmp_path):
+    t = synthetic_take(pc.PAPER, pc.gait_preset(1, math.radians(55)), period=4.0, periods=3, rate=50.0)
+    path = tmp_path / "poses.csv"
+    lines = ["time,px,py,heading"] + [
+        f"{f / 50!r},{x * 100!r},{y * 100!r},{th!r}"
+        for f, (x, y, th) in zip(t.frames.tolist(), t.pose.tolist())
+    ]
+    path.write_text("\n".join(lines) + "\n")
+    got = run_json(
+        capsys, "track", path, "--period", "4", "--pose-columns", "time,px,py,heading", "--length-unit", "cm",
+        "--smooth", "1",
+    )  # fmt: skip
+    net = pc.net_motion(pc.PAPER, pc.gait_preset(1, math.radians(55)))
+    assert got["mean"]["x"] == pytest.approx(net.x * 0.01, abs=1e-12) and got["frame_rate"] == pytest.approx(
+        50
+    )
+
+
+@pytest.mark.parametrize(
+    ("argv", "fragment"),
+    [
+        (["--period", "1", "--markers", "J1,J2"], "no marker 'J1' in"),
+        (["--period", "1", "--rigid-body", "X"], "no rigid body 'X'"),
+        (["--period", "100", "--markers", "Unlabeled 1036,Unlabeled 1037"], "longer than the take"),
+        (["--period", "3", "--markers", "Unlabeled 1036,Unlabeled 1037"], "at least 2 are needed"),
+        (["--markers", "Unlabeled 1036,Unlabeled 1037"], "--period T is needed"),
+        (["--period", "1"], "choose the pose's source"),
+        (
+            ["--period", "1", "--rigid-body", "X", "--end-markers", "a,b"],
+            "--end-markers needs the joint markers",
+        ),
+        (["--period", "1", "--markers", "a"], "needs 2 comma-separated names"),
+        (
+            ["--period", "1", "--markers", "a,b", "--amplitude", "50"],
+            "--amplitude is the amplitude of --compare-gait",
+        ),
+        (["--period", "1", "--markers", "a,b", "--compare-gait", "1"], "go together"),
+        (["--period", "1", "--pose-columns", "t,x,y,th"], "reads a plain CSV"),
+        (["--period", "-1", "--markers", "a,b"], "must be positive"),
+        (["--period", "1", "--markers", "a,b", "--smooth", "4"], "odd number"),
+    ],
+)
+@real
+def test_bad_tracking_is_refused_in_one_line(capsys, argv, fragment):
+    assert_refused(*run(capsys, "track", NEW, *argv), fragment)
+
+
+def test_files_that_are_not_takes_are_refused(capsys, tmp_path):
+    other = tmp_path / "other.csv"
+    other.write_text("# another tracker\n1 2 3\n")
+    assert_refused(*run(capsys, "track", other, "--list"), "neither an OptiTrack Motive export")
+    empty = tmp_path / "empty.csv"
+    empty.write_text("")
+    assert_refused(*run(capsys, "track", empty, "--list"), "empty")
+    assert_refused(*run(capsys, "track", tmp_path / "missing.csv", "--list"), "missing.csv")
+
+
+def test_synth_refuses_before_writing(capsys, tmp_path):
+    out = tmp_path / "t.csv"
+    assert_refused(
+        *run(capsys, "synth", "--period", "8", "--periods", "2", "--gap-frames", "5000", "--out", out),
+        "--gap-frames 5000",
+    )
+    assert_refused(*run(capsys, "synth", "--period", "8", "--dropout", "1", "--out", out), "--dropout")
+    assert_refused(
+        *run(capsys, "synth", "--period", "1000", "--periods", "100", "--rate", "1000", "--out", out),
+        "more than 1,000,000",
+    )
+    assert not out.exists()
