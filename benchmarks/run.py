@@ -24,6 +24,9 @@ printed beside them):
   over the whole loop on a few of them.
 - ``compile``  first-call time of the numba kernel in a fresh process, with a cold and a warm cache.
 - ``cli``  wall time of ``purcell simulate --swimmer paper --gait 1 --amplitude 55`` as a subprocess.
+- ``track``  reading two markers of a synthetic Motive take (10^5 and 10^6 frames, 4 markers) with
+  ``purcell.tracking.read_columns``, against a straightforward ``csv.reader`` loop over the rows; and
+  the whole ``purcell.tracking.track`` of the 10^5-frame take.
 
 The machine these run on may be shared and noisy: read the ratios, not the absolute figures. The
 straightforward method uses purcell's own local connection, so the ratio measures the integrator.
@@ -53,7 +56,7 @@ from scipy.integrate import solve_ivp
 
 import purcell
 
-SECTIONS = ("a", "b", "c", "d", "e", "compile", "cli")
+SECTIONS = ("a", "b", "c", "d", "e", "compile", "cli", "track")
 DEFAULT_JSON = Path(__file__).resolve().parent / "results.json"
 SWIMMER = purcell.PAPER
 L0 = SWIMMER.l0
@@ -636,6 +639,70 @@ def section_cli(rep: Report, quick: bool) -> None:
     rep.summary += [("`purcell simulate --swimmer paper --gait 1 --amplitude 55` wall time", ms(t))]
 
 
+def _csv_markers(path: Path, first: int, count: int) -> np.ndarray:
+    """The straightforward reader: ``csv.reader`` over every row after the ``Frame,`` line, ``count``
+    columns from ``first``, empty cells as NaN."""
+    import csv
+
+    rows = []
+    with path.open(newline="") as f:
+        reader = csv.reader(f)
+        for row in reader:
+            if row and row[0] == "Frame":
+                break
+        for row in reader:
+            rows.append([float(v) if v else np.nan for v in row[first : first + count]])
+    return np.array(rows)
+
+
+def section_track(rep: Report, quick: bool) -> None:
+    from purcell.tracking import read_columns, read_info, synthetic_take, track, write_motive
+
+    rep.section("track", "reading a Motive take: purcell.tracking against a csv.reader loop")
+    repeat = 2 if quick else 5
+    sizes = (10**5,) if quick else (10**5, 10**6)
+    gait = purcell.gait_preset(1, np.radians(55))
+    with tempfile.TemporaryDirectory() as folder:
+        for frames in sizes:
+            periods = (frames - 1) // 1600
+            take = synthetic_take(SWIMMER, gait, period=16.0, periods=periods, rate=100.0, noise=3e-4,
+                                  dropout=0.01, ends=True)  # fmt: skip
+            path = Path(folder) / f"take{frames}.csv"
+            with path.open("wb") as f:
+                write_motive(take, f)
+            info = read_info(path)
+            columns = info.columns_of("Marker", "J1", "Position") + info.columns_of(
+                "Marker", "J2", "Position"
+            )
+            ours, got = timed(lambda info=info, columns=columns: read_columns(info, columns), repeat)
+            plain, want = timed(lambda path=path: _csv_markers(path, 2, 6), 1 if frames > 10**5 else repeat)
+            same = bool(np.array_equal(np.isnan(got.values), np.isnan(want)) and np.allclose(
+                np.nan_to_num(got.values), np.nan_to_num(want), rtol=0, atol=1e-12))  # fmt: skip
+            size = path.stat().st_size / 2**20
+            rep.results["track"][str(frames)] = {
+                "purcell_s": ours,
+                "csv_reader_s": plain,
+                "mb": size,
+                "same": same,
+            }
+            rep.row(
+                f"{len(take.frames):,} frames ({size:.0f} MB): read_columns",
+                ms(ours),
+                f"csv.reader {ms(plain)}",
+            )
+            rep.row("  ratio; same values", f"{plain / ours:.1f}x faster", str(same))
+            rep.summary += [
+                (
+                    f"read 2 markers of a {len(take.frames):,}-frame Motive take",
+                    f"{ms(ours)} ({plain / ours:.0f}x csv.reader)",
+                )
+            ]
+            if frames == 10**5:
+                whole, _ = timed(lambda path=path: track(path, period=16.0, markers=("J1", "J2")), repeat)
+                rep.row("  purcell.tracking.track of it (read, pose, clean, periods)", ms(whole))
+                rep.results["track"]["track_s"] = whole
+
+
 RUN = {
     "a": section_a,
     "b": section_b,
@@ -644,6 +711,7 @@ RUN = {
     "e": section_e,
     "compile": section_compile,
     "cli": section_cli,
+    "track": section_track,
 }
 
 
