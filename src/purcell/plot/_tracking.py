@@ -20,6 +20,21 @@ def _figure(width: float, height: float):
     return Figure(figsize=(width, height), layout="constrained")
 
 
+def _origin(track) -> np.ndarray:
+    """The first known position: positions are drawn from it (a take's absolute coordinates are those of
+    the tracker's room, and small motions far from its origin would print as long tick labels)."""
+    p = track.cleaned.pose
+    known = np.flatnonzero(np.all(np.isfinite(p), axis=1))
+    return np.array([p[known[0], 0], p[known[0], 1], 0.0]) if len(known) else np.zeros(3)
+
+
+def _few_ticks(ax) -> None:
+    from matplotlib.ticker import MaxNLocator
+
+    ax.xaxis.set_major_locator(MaxNLocator(6))
+    ax.yaxis.set_major_locator(MaxNLocator(6))
+
+
 def _shade_unused(ax, track) -> None:
     """Grey bands over the periods not used, red ones over the gaps left unfilled."""
     m = track.motion
@@ -32,17 +47,17 @@ def _shade_unused(ax, track) -> None:
 
 
 def figure_track_history(track):
-    """(a) ``x``, ``y`` (m) and ``theta`` (rad) of the middle link against time, the start of every
-    period marked, periods not used shaded grey and unfilled gaps red."""
+    """(a) ``x``, ``y`` (m, from the first position) and ``theta`` (rad) of the middle link against
+    time, the start of every period marked, periods not used shaded grey and unfilled gaps red."""
     from matplotlib.patches import Patch
 
     fig = _figure(9.0, 6.4)
     axes = fig.subplots(3, 1, sharex=True)
     c, m = track.cleaned, track.motion
-    labels = ("x (m)", "y (m)", r"$\theta$ (rad)")
+    labels = (r"$x - x_0$ (m)", r"$y - y_0$ (m)", r"$\theta$ (rad)")
     boundaries = m.start + m.period * np.arange(len(m.periods) + 1)
     for k, (ax, label) in enumerate(zip(axes, labels)):
-        ax.plot(c.time, c.pose[:, k], color=f"C{k}", lw=1.2)
+        ax.plot(c.time, (c.pose - _origin(track))[:, k], color=f"C{k}", lw=1.2)
         for b in boundaries:
             ax.axvline(b, color="0.6", lw=0.7, ls=":", zorder=0)
         _shade_unused(ax, track)
@@ -120,13 +135,20 @@ def figure_track_snapshots(track):
     fig = _figure(9.0, 5.2)
     ax = fig.subplots()
     c, m = track.cleaned, track.motion
-    ax.plot(c.pose[:, 0], c.pose[:, 1], color="C1", lw=1.0, label="path of the middle link's centre")
+    origin = _origin(track)
+    ax.plot(
+        c.pose[:, 0] - origin[0],
+        c.pose[:, 1] - origin[1],
+        color="C1",
+        lw=1.0,
+        label="path of the middle link's centre",
+    )
     times = m.start + m.period * np.arange(len(m.periods) + 1)
     idx = np.clip(np.searchsorted(c.time, times), 0, len(c.time) - 1)
     lengths = track.link_lengths
     n = len(idx)
     for j, i in enumerate(idx):
-        pose = c.pose[i]
+        pose = c.pose[i] - origin
         if not np.all(np.isfinite(pose)):
             continue
         shade = str(0.7 * (1 - j / max(n - 1, 1)))
@@ -155,10 +177,11 @@ def figure_track_snapshots(track):
             )
             ax.plot(pose[0] + d[0], pose[1] + d[1], "o", color=shade, ms=3)
     ax.set(
-        xlabel="x (m)",
-        ylabel="y (m)",
+        xlabel=r"$x - x_0$ (m)",
+        ylabel=r"$y - y_0$ (m)",
         title=f"{track.info.take_name or track.info.path}: the swimmer once a period",
     )
+    _few_ticks(ax)
     ax.set_aspect("equal", adjustable="datalim")
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
     _plain_ticks(ax)
