@@ -67,7 +67,7 @@ def animation_frames(
     l0 = swimmer.l0
     (x0, x1), (y0, y1) = _limits(swimmer, trajectory)
     ratio = float(np.clip((x1 - x0) / (y1 - y0), 0.8, 3.0))
-    fig = plt.figure(figsize=(4.2 * ratio + 4.2, 5.0), layout="constrained")
+    fig = plt.figure(figsize=(4.2 * ratio + 4.2, 5.0 if title is None else 5.4), layout="constrained")
     grid = fig.add_gridspec(1, 2, width_ratios=(ratio, 1.0))
     plane, loop = fig.add_subplot(grid[0]), fig.add_subplot(grid[1])
     plane.set(xlim=(x0, x1), ylim=(y0, y1), xlabel=r"$x / l_0$", ylabel=r"$y / l_0$", aspect="equal")

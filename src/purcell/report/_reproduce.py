@@ -78,7 +78,7 @@ class Settings:
     def of(cls, quick: bool) -> Settings:
         if quick:
             return cls(True, history_samples=60, fig15_points=60, curvature_points=21, animation_frames=8)
-        return cls(False, history_samples=200, fig15_points=359, curvature_points=61, animation_frames=60)
+        return cls(False, history_samples=200, fig15_points=359, curvature_points=81, animation_frames=60)
 
 
 @dataclass(frozen=True)
