@@ -53,8 +53,10 @@ def test_noise_lost_samples_and_a_gap_are_handled_and_reported(capsys, tmp_path)
     )  # fmt: skip
     left = [g for g in got["gaps"] if not g["filled"]]
     assert len(left) == 1 and left[0]["frames"] == 200
-    unused = [p["k"] for p in got["periods"] if not p["usable"]]
-    assert 1 <= len(unused) <= 2 and got["usable_periods"] == 8 - len(unused)
+    by_gap = [p["k"] for p in got["periods"] if p["reason"] == "gap"]
+    by_edge = [p["k"] for p in got["periods"] if p["reason"] == "edge"]
+    assert 1 <= len(by_gap) <= 2 and by_edge == [1, 8]  # the smoothing window does not fit at the ends
+    assert got["usable_periods"] == 8 - len(by_gap) - 2
     cmp_ = got["comparison"]
     n = got["usable_periods"]
     for key in ("x_over_l0", "y_over_l0", "theta"):
@@ -85,7 +87,7 @@ def test_end_markers_give_the_executed_shape_and_every_figure(capsys, tmp_path):
         "--period",
         "8",
         "--periods",
-        "3",
+        "4",
         "--end-markers",
         "--out",
         take,
@@ -104,7 +106,7 @@ def test_end_markers_give_the_executed_shape_and_every_figure(capsys, tmp_path):
             assert im.size[0] > 400
     rows = list(csv.reader((tmp_path / "pose.csv").open()))
     assert rows[0] == ["t_s", "frame", "x_m", "y_m", "theta_rad", "phi1_rad", "phi2_rad"]
-    assert len(rows) == 1 + 3 * 800 + 1
+    assert len(rows) == 1 + 4 * 800 + 1
     phi = np.array([[float(r[5]), float(r[6])] for r in rows[1:] if r[5]])
     assert np.abs(phi).max() == pytest.approx(math.radians(50), abs=1e-3)  # the gait's amplitude
 
@@ -233,3 +235,69 @@ def test_synth_refuses_before_writing(capsys, tmp_path):
         "more than 1,000,000",
     )
     assert not out.exists()
+
+
+def test_a_plain_csv_with_rounded_times_keeps_its_rate_and_every_period(capsys, tmp_path):
+    """Times printed to the microsecond at 120 Hz: the grid step is fitted over the whole take, so no
+    frame drifts off it and the last period is kept."""
+    t = synthetic_take(pc.PAPER, pc.gait_preset(1, math.radians(55)), period=12.0, periods=5, rate=120.0)
+    path = tmp_path / "markers.csv"
+    lines = ["t,J1_x,J1_y,J1_z,J2_x,J2_y,J2_z"]
+    for f, a, b in zip(t.frames.tolist(), t.markers["J1"].tolist(), t.markers["J2"].tolist()):
+        cells = [f"{f / 120:.6f}"] + [f"{1000 * v:.4f}" for v in a + b]
+        lines.append(",".join(cells))
+    path.write_text("\n".join(lines) + "\n")
+    got = run_json(
+        capsys, "track", path, "--period", "12", "--markers", "J1,J2", "--length-unit", "mm", "--smooth", "1"
+    )
+    assert got["frame_rate"] == pytest.approx(120, rel=1e-9) and got["usable_periods"] == 5
+    net = pc.net_motion(pc.PAPER, pc.gait_preset(1, math.radians(55)))
+    assert got["mean"]["x"] == pytest.approx(net.x * 0.01, abs=2e-6)
+    assert abs(got["mean"]["theta"]) < 1e-5
+
+
+def test_the_pose_goes_to_standard_output_with_csv_dash(capsys, tmp_path):
+    take = tmp_path / "t.csv"
+    run_json(capsys, "synth", "--period", "4", "--periods", "4", "--out", take)
+    code, out, err = run(capsys, "track", take, "--period", "4", "--markers", "J1,J2", "--csv", "-")
+    assert code == 0 and err == ""
+    rows = out.splitlines()
+    assert rows[0] == "t_s,frame,x_m,y_m,theta_rad" and len(rows) == 1 + 1601
+    assert not (Path.cwd() / "-").exists()
+    both = run(capsys, "track", take, "--period", "4", "--markers", "J1,J2", "--csv", "-", "--json")
+    assert_refused(*both, "--csv - writes the pose to standard output")
+
+
+def test_a_wrong_start_or_plane_is_pointed_out(capsys, tmp_path):
+    take = tmp_path / "t.csv"
+    run_json(capsys, "synth", "--gait", "3", "--period", "10", "--periods", "4", "--out", take)
+    rows = take.read_text().splitlines()
+    header = next(i for i, r in enumerate(rows) if r.startswith("Frame,"))
+    cut = tmp_path / "cut.csv"
+    cut.write_text("\n".join(rows[: header + 1] + rows[header + 1 + 330 :]) + "\n")  # 3.3 s cut off
+    got = run_json(
+        capsys, "track", cut, "--period", "10", "--markers", "J1,J2", "--smooth", "1",
+        "--compare-swimmer", "paper", "--compare-gait", "3",
+    )  # fmt: skip
+    assert any("conjugation" in h for h in got["hints"])
+    right = run_json(
+        capsys, "track", cut, "--period", "10", "--markers", "J1,J2", "--smooth", "1", "--start", "6.7",
+        "--compare-swimmer", "paper", "--compare-gait", "3",
+    )  # fmt: skip
+    assert right["hints"] == [] and all(
+        s < 1 for s in right["comparison"]["sigmas"].values() if s is not None
+    )
+    wrong_plane = run_json(capsys, "track", take, "--period", "10", "--markers", "J1,J2", "--plane", "xy")
+    assert any("floor plane" in h for h in wrong_plane["hints"])
+
+
+def test_markers_that_are_never_seen_are_named(capsys, tmp_path):
+    take = tmp_path / "t.csv"
+    run_json(capsys, "synth", "--period", "4", "--periods", "3", "--end-markers", "--out", take)
+    rows = take.read_text().splitlines()
+    header = next(i for i, r in enumerate(rows) if r.startswith("Frame,"))
+    blanked = rows[: header + 1] + [",".join(r.split(",")[:8] + [""] * 6) for r in rows[header + 1 :]]
+    path = tmp_path / "blank.csv"
+    path.write_text("\n".join(blanked) + "\n")
+    refused = run(capsys, "track", path, "--period", "4", "--markers", "J1,J2", "--end-markers", "F,B")
+    assert_refused(*refused, "marker 'F' is in no frame")

@@ -133,7 +133,8 @@ def test_the_moving_average_keeps_a_line_and_stays_away_from_gaps():
     x = cleaned.pose[:, 0]
     assert x[2:18] == pytest.approx(np.arange(2.0, 18.0))  # a line is its own average
     assert np.all(np.isnan(x[18:32]))  # the gap, and two frames either side of it
-    assert x[0] == pytest.approx(1.0)  # at the take's ends the window is cut short
+    assert np.all(np.isnan(x[:2])) and np.all(np.isnan(x[-2:]))  # where the window does not fit
+    assert x[2] == pytest.approx(2.0)
 
 
 @pytest.mark.parametrize(

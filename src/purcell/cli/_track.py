@@ -8,6 +8,8 @@ import io
 import math
 from pathlib import Path
 
+import numpy as np
+
 from .._errors import DataError
 from .._output import check_writable, write_files
 from ._common import (
@@ -100,9 +102,7 @@ def register(commands: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--plane", choices=("xz", "xy", "yz"), default="xz", help=f"the floor plane: {_PLANE_HELP}"
     )
-    p.add_argument(
-        "--length-unit", choices=("m", "cm", "mm"), default="m", help="a plain CSV's length unit (default m)"
-    )
+    p.add_argument("--length-unit", choices=("m", "cm", "mm"), help="a plain CSV's length unit (default m)")
     p.add_argument(
         "--compare-swimmer", metavar="NAME|FILE.toml", help="simulate this swimmer beside the measurement"
     )
@@ -191,6 +191,13 @@ def _track(args: argparse.Namespace, out: io.TextIOBase) -> Report:
     from ..tracking import compare, read_info, summary, track
 
     info = read_info(args.file)
+    if args.length_unit is not None:
+        if info.format != "csv":
+            raise DataError(
+                f"--length-unit is for a plain CSV; {args.file} is a Motive export, which states its own "
+                f"({info.length_unit})"
+            )
+        info = read_info(args.file, length_unit=args.length_unit)
     if args.list:
         return _listing(info, summary(info))
     if args.smooth % 2 == 0:
@@ -211,7 +218,9 @@ def _track(args: argparse.Namespace, out: io.TextIOBase) -> Report:
     if args.amplitude is not None and args.compare_gait is None:
         raise DataError("--amplitude is the amplitude of --compare-gait")
     inputs = (args.file,) + tuple(v for v in wanted if v)
-    if args.csv is not None:
+    if args.csv == "-" and args.json:
+        raise DataError("--csv - writes the pose to standard output: use it without --json")
+    if args.csv not in (None, "-"):
         check_writable(args.csv, "--csv", inputs)
     if args.plot is not None:
         _check_folder(args.plot)
@@ -230,7 +239,7 @@ def _track(args: argparse.Namespace, out: io.TextIOBase) -> Report:
         smooth=args.smooth,
         max_gap=args.max_gap,
         plane=args.plane,
-        length_unit=args.length_unit,
+        length_unit=args.length_unit or "m",
         gait=None if choice is None else choice.path,
         info=info,
     )
@@ -242,7 +251,7 @@ def _track(args: argparse.Namespace, out: io.TextIOBase) -> Report:
             comparison=compare(result, swimmer, choice.path, name=swimmer.name, gait_name=choice.path.name),
         )
     outputs = []
-    if args.csv is not None:
+    if args.csv not in (None, "-"):
         outputs.append((args.csv, _pose_csv(result)))
     if args.plot is not None:
         headless()
@@ -254,6 +263,9 @@ def _track(args: argparse.Namespace, out: io.TextIOBase) -> Report:
     record = result.record()
     if args.plot is not None:
         record["figures"] = [str(p) for p, _ in outputs if str(p).endswith(".png")]
+    if args.csv == "-":  # the pose is the standard output; figures went to their files
+        out.write(_pose_csv(result).decode())
+        return None
 
     def text(stream) -> None:
         _print_track(result, stream)
@@ -264,8 +276,40 @@ def _track(args: argparse.Namespace, out: io.TextIOBase) -> Report:
             )
         if args.csv is not None:
             print(f"the cleaned pose per frame written to {args.csv}", file=stream)
+        for hint in _hints(result):
+            print(f"note     {hint}", file=stream)
 
-    return Report("track", record, text, swimmer, choice, units={"x": "m", "y": "m", "theta": "rad"})
+    record["hints"] = _hints(result)
+    units = {"length": "m", "x": "m", "y": "m", "theta": "rad"}
+    return Report("track", record, text, swimmer, choice, units=units)
+
+
+def _hints(result) -> list[str]:
+    """What the numbers suggest was set wrong: a start that is not the gait's (the simulation's x and y
+    far off while theta agrees: a conjugation), or no rotation at all (the plane, perhaps)."""
+    out = []
+    c = result.comparison
+    if c is not None and result.start_from == "first-sample":
+        far = [k for k in ("x_over_l0", "y_over_l0") if c.sigmas[k] is not None and c.sigmas[k] > 5]
+        near = c.sigmas["theta"] is None or c.sigmas["theta"] < 3
+        if far and near:
+            out.append(
+                "x and y are far from the simulation while theta agrees: the motion of a period seen from "
+                "another start (a conjugation). Give the gait's start with --start, or --end-markers to "
+                "find it"
+            )
+    if result.plane_doubtful:
+        out.append(
+            f"the joint markers range further along the axis --plane {result.source.plane} takes as up "
+            "than in its plane: is the floor plane another (--plane xz, xy or yz)?"
+        )
+    theta = result.cleaned.pose[:, 2]
+    if np.all(np.isfinite(theta[np.isfinite(theta)])) and np.nanmax(theta) - np.nanmin(theta) < 1e-9:
+        out.append(
+            "the heading never changes: are the joint markers the right ones, and is --plane "
+            f"{result.source.plane} the floor plane?"
+        )
+    return out
 
 
 def _shown(v: float, digits: int = 4) -> str:
@@ -344,17 +388,19 @@ def _print_track(result, stream) -> None:
             gap_text += ", ..." if len(left) > 3 else ""
             gap_text += ")"
     print(f"gaps     {gap_text}", file=stream)
-    print(f"start    {m.start:g} s: {result.start_note}", file=stream)
+    start_note = "given by --start" if result.start_from == "given" else result.start_note
+    print(f"start    {m.start:g} s: {start_note}", file=stream)
     print(
         f"per period (T = {m.period:g} s): x, y in m in the body frame at the period's start, theta in rad",
         file=stream,
     )
     print(f"  {'k':>4}  {'x':>12}  {'y':>12}  {'theta':>12}", file=stream)
+    why = {"gap": "a gap", "edge": "the smoothing window does not fit at the take's end (--smooth 1: none)"}
     for p in m.periods:
         if p.x is None:
-            print(f"  {p.k:>4}  {'(a gap hides its ends: not used)':>40}", file=stream)
+            print(f"  {p.k:>4}  not used, its ends hidden: {why[p.reason]}", file=stream)
             continue
-        note = "" if p.usable else "  not used: a gap"
+        note = "" if p.usable else f"  not used: {why[p.reason]}"
         print(f"  {p.k:>4}  {p.x:>12.5g}  {p.y:>12.5g}  {p.theta:>12.5g}{note}", file=stream)
     mean, std = m.mean, m.std
     print(
@@ -392,6 +438,8 @@ def _listing(info, found: dict) -> Report:
         print(f"file     {info.path}", file=stream)
         print(f"format   {info.format}{version}{take}", file=stream)
         rate = f"{found['rate']:g} Hz" if found.get("rate") else "no frame rate"
+        if not found.get("rate") and found.get("duration_s") and found["frames"] > 1:
+            rate = f"about {(found['frames'] - 1) / found['duration_s']:.6g} Hz from the time column"
         jumps = found.get("jumps", 0)
         jump_text = (
             "no frame jumps"
@@ -408,7 +456,7 @@ def _listing(info, found: dict) -> Report:
         items = found.get("items", [])
         shown_types = {t for t, _ in kinds}
         groups = list(kinds) + [
-            (t, t) for t in dict.fromkeys(i["type"] for i in items) if t not in shown_types
+            (t, t or "columns") for t in dict.fromkeys(i["type"] for i in items) if t not in shown_types
         ]
         for type_, title in groups:
             group = [i for i in items if i["type"] == type_]
@@ -418,7 +466,7 @@ def _listing(info, found: dict) -> Report:
             width = max(len(i["name"]) for i in group)
             for i in group:
                 gaps = i["rows_with_gaps"]
-                seen = "in every frame" if not gaps else f"{gaps:,} of {found['frames']:,} frames with gaps"
+                seen = "in every frame" if not gaps else f"missing in {gaps:,} of {found['frames']:,} frames"
                 seen = "in no frame" if gaps == found["frames"] else seen
                 print(f"  {i['name']:<{width}}  {seen}", file=stream)
 
@@ -480,7 +528,8 @@ def _synth(args: argparse.Namespace, out: io.TextIOBase) -> Report:
             file=stream,
         )
         print(
-            f"track it: purcell track {args.out} --period {args.period:g} --markers J1,J2 --start 0",
+            f"track it: purcell track {args.out} --period {args.period:g} --markers J1,J2 --start 0"
+            + (" --smooth 1" if not (args.noise or args.dropout) else ""),
             file=stream,
         )
 

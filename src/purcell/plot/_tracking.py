@@ -80,49 +80,62 @@ def figure_track_history(track):
 
 
 def figure_track_periods(track):
-    """(b) the net motion of each period against its number ``k``, mean and standard deviation in the
-    labels; hollow markers for periods not used; the simulation as a dashed line when compared."""
-    fig = _figure(9.0, 6.4)
+    """(b) the net motion of each period against its number ``k`` (``x``, ``y`` in mm, ``theta`` in
+    mrad), the mean (line) and one standard deviation (band) over the used periods in the titles; hollow
+    markers for periods not used, the line broken where a period is unknown; the simulation dashed when
+    compared."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    fig = _figure(9.0, 6.6)
     axes = fig.subplots(3, 1, sharex=True)
     m = track.motion
     names = ("x", "y", "theta")
-    units = ("m", "m", "rad")
+    units = ("mm", "mm", "mrad")
     cmp_ = track.comparison
+    ks = np.array([p.k for p in m.periods])
     for i, (ax, name, unit) in enumerate(zip(axes, names, units)):
-        known = [p for p in m.periods if p.x is not None]
-        used = [p for p in known if p.usable]
-        other = [p for p in known if not p.usable]
-        values = {p.k: getattr(p, name) for p in known}
-        ax.plot([p.k for p in used], [values[p.k] for p in used], "o-", color=f"C{i}", ms=5, lw=1)
-        if other:
-            ax.plot(
-                [p.k for p in other],
-                [values[p.k] for p in other],
-                "o",
-                mfc="white",
-                color=f"C{i}",
-                ms=5,
-                label="not used (a gap)",
-            )
-        mean, std = m.mean[name], m.std[name]
+        v = np.array([np.nan if getattr(p, name) is None else 1e3 * getattr(p, name) for p in m.periods])
+        used = np.array([p.usable for p in m.periods])
+        ax.plot(ks, np.where(used, v, np.nan), "o-", color=f"C{i}", ms=5, lw=1)  # broken where not used
+        ax.plot(ks[~used], v[~used], "o", mfc="white", color=f"C{i}", ms=5)
+        mean, std = 1e3 * m.mean[name], 1e3 * m.std[name]
         ax.axhline(mean, color=f"C{i}", lw=0.8, alpha=0.6)
         ax.axhspan(mean - std, mean + std, color=f"C{i}", alpha=0.12, lw=0)
         symbol = r"\theta" if name == "theta" else name
         ax.set_ylabel(rf"${symbol}_k$ ({unit})")
         ax.set_title(
-            f"mean {number(mean)} {unit}, std {number(std)} {unit} over {len(used)} periods",
+            f"mean {number(mean)} {unit}, std {number(std)} {unit} over {int(used.sum())} periods",
             fontsize="small",
             loc="left",
         )
         if cmp_ is not None:
-            scale = 1.0 if name == "theta" else cmp_.l0_m
+            scale = 1e3 * (1.0 if name == "theta" else cmp_.l0_m)
             key = "theta" if name == "theta" else f"{name}_over_l0"
-            ax.axhline(cmp_.simulated[key] * scale, color="k", ls="--", lw=1, label="simulated")
-        if other or cmp_ is not None:
-            ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
+            ax.axhline(cmp_.simulated[key] * scale, color="k", ls="--", lw=1)
         _plain_ticks(ax)
+        ax.yaxis.get_major_formatter().set_useOffset(False)
     axes[-1].set_xlabel("period k")
     axes[-1].xaxis.get_major_locator().set_params(integer=True)
+    grey = "0.35"
+    handles = [
+        Line2D([], [], color=grey, marker="o", ms=5, lw=1, label="a used period"),
+        Line2D(
+            [],
+            [],
+            color=grey,
+            marker="o",
+            mfc="white",
+            ms=5,
+            ls="none",
+            label="not used (a gap, or an end of the take)",
+        ),
+        Line2D([], [], color=grey, lw=0.8, label="mean"),
+        Patch(color=grey, alpha=0.2, label="mean ± one standard deviation"),
+    ]
+    if cmp_ is not None:
+        handles.append(Line2D([], [], color="k", ls="--", lw=1, label=f"simulated ({cmp_.swimmer})"))
+    fig.legend(handles=handles, loc="outside upper center", ncols=3, fontsize="small", frameon=False)
     return fig
 
 
@@ -194,6 +207,7 @@ def figure_track_shape(track, gait=None):
     ax = fig.subplots()
     if gait is not None:
         plot_gait(gait, ax, color="k")
+        ax.plot([], [], color="k", lw=1.8, label="commanded")
     phi = np.degrees(track.shape.pose)
     ax.plot(phi[:, 0], phi[:, 1], color="C3", lw=0.8, alpha=0.8, label="executed (end markers)")
     finite = phi[np.all(np.isfinite(phi), axis=1)]
@@ -202,7 +216,7 @@ def figure_track_shape(track, gait=None):
         xlim=(-lim, lim), ylim=(-lim, lim), xlabel=r"$\phi_1$ (deg)", ylabel=r"$\phi_2$ (deg)", aspect="equal"
     )
     ax.set_title(
-        "executed shape" + (f" over the commanded gait ({gait.name})" if gait is not None else ""),
+        "executed shape" + (f" over the commanded gait\n{gait.name}" if gait is not None else ""),
         fontsize="medium",
     )
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncols=3, fontsize="small", frameon=False)

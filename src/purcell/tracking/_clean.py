@@ -48,7 +48,8 @@ class Gap:
 @dataclass(frozen=True)
 class Cleaned:
     """A pose on every frame from the first to the last: ``time`` (s from the first frame), ``pose``
-    ``(n, 3)`` (NaN inside unfilled gaps), the frame numbers, the gaps and the smoothing window."""
+    ``(n, 3)`` (NaN inside unfilled gaps, and where the smoothing window does not fit), the frame
+    numbers, the gaps and the smoothing window."""
 
     frames: np.ndarray
     time: np.ndarray
@@ -56,6 +57,11 @@ class Cleaned:
     gaps: tuple[Gap, ...]
     window: int
     rate: float
+
+    @property
+    def edge(self) -> int:
+        """Frames at either end of the take left empty by the smoothing (``window // 2``)."""
+        return self.window // 2
 
 
 def clean(
@@ -75,8 +81,9 @@ def clean(
     max_gap : int, default 10
         The longest gap (in frames) interpolated.
     window : int, default 5
-        Odd, at least 1. Near the ends of the take the window is cut short; next to an unfilled gap the
-        average is not taken (NaN), so that no average mixes the two sides of a gap.
+        Odd, at least 1. Where the whole window does not fit, the pose is left empty (NaN): within
+        ``window // 2`` frames of either end of the take (a cut-short window would bias the first and
+        last periods against the others) and of an unfilled gap (no average mixes its two sides).
 
     Raises
     ------
@@ -131,18 +138,23 @@ def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
 
 
 def _moving_average(values: np.ndarray, window: int) -> np.ndarray:
-    """Centred moving average over ``window`` samples, cut short at the ends, NaN next to a gap."""
+    """Centred moving average over ``window`` samples; NaN where the window does not fit: next to a gap,
+    and within ``window // 2`` samples of either end of the take. There a narrower or one-sided window
+    would round a corner of the motion differently from the full one used everywhere else, and the
+    first and last periods would be biased against the others (by about the smoothing's own offset,
+    even on an exact take)."""
     if window == 1:
         return values
-    half = window // 2
     n = len(values)
+    index = np.arange(n)
+    half = np.minimum(window // 2, np.minimum(index, n - 1 - index))
+    edge = half < window // 2
     ok = np.isfinite(values)
     filled = np.where(ok, values, 0.0)
     total = np.concatenate([np.zeros((1, values.shape[1])), np.cumsum(filled, axis=0)])
     count = np.concatenate([np.zeros((1, values.shape[1])), np.cumsum(ok, axis=0)])
-    lo = np.clip(np.arange(n) - half, 0, n)
-    hi = np.clip(np.arange(n) + half + 1, 0, n)
+    lo, hi = index - half, index + half + 1
     sums, counts = total[hi] - total[lo], count[hi] - count[lo]
-    complete = counts == (hi - lo)[:, None]  # no missing sample inside the window
+    complete = (counts == (hi - lo)[:, None]) & ~edge[:, None]  # the whole window, no missing sample
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.where(complete, sums / counts, np.nan)

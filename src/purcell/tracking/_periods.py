@@ -21,7 +21,9 @@ __all__ = ["Period", "PeriodMotion", "per_period"]
 @dataclass(frozen=True)
 class Period:
     """Period ``k`` (from 1): ``x``, ``y`` (length unit of the pose), ``theta`` (rad), and whether it is
-    used (no unfilled gap touches it); ``None`` where a gap hides its ends."""
+    used; ``None`` where its ends are hidden. ``reason`` says why a period is not used: ``"gap"`` (an
+    unfilled gap touches it) or ``"edge"`` (it reaches into the ends of the take, where the smoothing
+    window does not fit); ``None`` for a used one."""
 
     k: int
     start_s: float
@@ -29,6 +31,7 @@ class Period:
     y: float | None
     theta: float | None
     usable: bool
+    reason: str | None = None
 
     def record(self) -> dict:
         return {
@@ -38,6 +41,7 @@ class Period:
             "y": self.y,
             "theta": self.theta,
             "usable": self.usable,
+            "reason": self.reason,
         }
 
 
@@ -89,17 +93,23 @@ def per_period(cleaned: Cleaned, period: float, start: float = 0.0) -> PeriodMot
         # the samples from the last at or before t_{k-1} to the first at or after t_k
         lo = max(int(np.searchsorted(t, t_k[k - 1], side="right")) - 1, 0)
         hi = min(int(np.searchsorted(t, t_k[k] - 1e-9 * period, side="left")), len(t) - 1)
-        usable = bool(np.all(np.isfinite(pose[lo : hi + 1])))
+        missing = np.flatnonzero(~np.all(np.isfinite(pose[lo : hi + 1]), axis=1)) + lo
         motion = _relative(q[k - 1], q[k])
         known = bool(np.all(np.isfinite(motion)))
         values = [float(v) for v in motion] if known else [None, None, None]
-        periods.append(Period(k, float(t_k[k - 1]), *values, usable=usable and known))
+        reason = None
+        if len(missing) or not known:
+            edge = cleaned.edge
+            at_ends = (missing < edge) | (missing > len(t) - 1 - edge)
+            reason = "edge" if len(missing) and np.all(at_ends) else "gap"
+        periods.append(Period(k, float(t_k[k - 1]), *values, usable=reason is None, reason=reason))
     used = np.array([[p.x, p.y, p.theta] for p in periods if p.usable], dtype=float)
     if len(used) < 2:
         raise DataError(
             f"{len(used)} whole usable period{'s' if len(used) != 1 else ''} of {period:g} s from "
-            f"--start {start:g} s in this take ({count} whole, {count - len(used)} of them touched by gaps): "
-            "at least 2 are needed for a mean and a standard deviation"
+            f"--start {start:g} s in this take ({count} whole, {count - len(used)} of them touched by gaps "
+            "or by the ends of the take, where the smoothing window does not fit): at least 2 are needed "
+            "for a mean and a standard deviation"
         )
     names = ("x", "y", "theta")
     mean = {n: float(v) for n, v in zip(names, used.mean(axis=0))}

@@ -81,6 +81,13 @@ class Track:
     shape: Cleaned | None = None
     comparison: Comparison | None = None
     link_lengths: tuple[float, ...] | None = None
+    spread: tuple[float, float] | None = None
+
+    @property
+    def plane_doubtful(self) -> bool:
+        """The joint markers range further along the axis taken as up than along an axis of the plane
+        (``spread``: those two ranges, m): the floor plane is likely another."""
+        return self.spread is not None and self.spread[1] > self.spread[0]
 
     def record(self) -> dict:
         m = self.motion
@@ -131,7 +138,9 @@ def _marker_columns(info: TakeInfo, name: str) -> tuple[Column, ...]:
 
 
 def _frames_of(info: TakeInfo, samples) -> tuple[np.ndarray, float]:
-    """Frame numbers and the rate: the file's, or (a plain CSV) from its time column's median step."""
+    """Frame numbers and the rate: the file's, or (a plain CSV) from its time column: the step that puts
+    every time on one grid, fitted over the whole take (a median step of times rounded to the
+    microsecond would drift by a frame over a long take)."""
     if info.frame_rate and info.frame_column is not None:
         return samples.frames, float(info.frame_rate)
     t = samples.time
@@ -140,8 +149,15 @@ def _frames_of(info: TakeInfo, samples) -> tuple[np.ndarray, float]:
         raise DataError(f"the time column of {info.path} must increase from row to row")
     dt = float(np.median(steps))
     frames = np.rint((t - t[0]) / dt).astype(np.int64)
-    if np.any(np.diff(frames) <= 0):
-        raise DataError(f"the time steps of {info.path} are too uneven to put the samples on one grid")
+    if frames[-1] > 0:  # the step that fits the whole span, then the frames again with it
+        dt = float((t[-1] - t[0]) / frames[-1])
+        frames = np.rint((t - t[0]) / dt).astype(np.int64)
+    off = np.abs(t - t[0] - frames * dt)
+    if np.any(np.diff(frames) <= 0) or float(off.max()) > 0.25 * dt:
+        raise DataError(
+            f"the time steps of {info.path} are too uneven to put the samples on one grid "
+            f"(a time {float(off.max()):.3g} s off a grid of {dt:.6g} s)"
+        )
     return frames, 1.0 / dt
 
 
@@ -208,7 +224,7 @@ def track(
         raise DataError(
             f"--pose-columns reads a plain CSV; {info.path} is a Motive export: use --markers or --rigid-body"
         )
-    ends = lengths = None
+    ends = lengths = spread = None
     if markers is not None:
         if len(markers) != 2:
             raise DataError(f"--markers takes two markers (joint 1, then joint 2), got {len(markers)}")
@@ -219,10 +235,20 @@ def track(
         else:
             samples = read_columns(info, columns)
         v = samples.values
+        for k, name in enumerate(names):
+            if not np.any(np.all(np.isfinite(v[:, 3 * k : 3 * k + 3]), axis=1)):
+                raise DataError(f"marker {name!r} is in no frame of {info.path}: all its cells are empty")
         pose = pose_from_markers(v[:, 0:3], v[:, 3:6], plane)
+        spread = _spread(v[:, 0:6].reshape(-1, 2, 3).reshape(-1, 3), plane)
         lengths = (_median_distance(v[:, 0:3], v[:, 3:6], plane),)
         if end_markers:
             ends = shape_from_markers(v[:, 6:9], v[:, 0:3], v[:, 3:6], v[:, 9:12], plane)
+            seen = int(np.sum(np.all(np.isfinite(ends), axis=1)))
+            if seen < 0.5 * len(ends):
+                raise DataError(
+                    f"the end markers {', '.join(end_markers)} are seen with both joint markers in {seen:,} "
+                    f"of {len(ends):,} frames: too few to follow the shape"
+                )
             lengths = (
                 _median_distance(v[:, 6:9], v[:, 0:3], plane),
                 lengths[0],
@@ -254,7 +280,23 @@ def track(
     shape = None if ends is None else clean(frames, ends, rate, max_gap=max_gap, window=smooth)
     start_from, start_note, start = _start(cleaned, shape, gait, period, start)
     motion = per_period(cleaned, period, start)
-    return Track(info, source, cleaned, motion, start_from, start_note, shape, link_lengths=lengths)
+    return Track(
+        info, source, cleaned, motion, start_from, start_note, shape, link_lengths=lengths, spread=spread
+    )
+
+
+def _spread(points: np.ndarray, plane: str) -> tuple[float, float]:
+    """The range of ``points`` ``(n, 3)`` in the floor plane (the smaller of its two axes) and along the
+    up axis, m: on the floor, the up axis should be the one they range least along."""
+    from ._planar import PLANES
+
+    i, j, _ = PLANES[plane]
+    up = 3 - i - j
+    p = points[np.all(np.isfinite(points), axis=1)]
+    if len(p) == 0:
+        return 0.0, 0.0
+    extent = np.ptp(p, axis=0)
+    return float(min(extent[i], extent[j])), float(extent[up])
 
 
 def _median_distance(a: np.ndarray, b: np.ndarray, plane: str) -> float:
