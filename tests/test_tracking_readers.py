@@ -122,7 +122,7 @@ def test_wrong_names_list_what_is_there():
     info = read_info(V123)
     with pytest.raises(DataError, match=r"no marker 'J3' in .*: Unlabeled 1036, .* \(\+8 more\)"):
         marker(info, "J3")
-    with pytest.raises(DataError, match="no rigid body 'Robot' in .*it holds no rigid bodys"):
+    with pytest.raises(DataError, match="no rigid body 'Robot' in .*it holds no rigid bodies"):
         rigid_body(info, "Robot")
     info = read_info(V121)
     with pytest.raises(DataError, match=r"'Rigid Body 1' is a rigid body\); it holds: Unlabeled:108"):
