@@ -91,7 +91,11 @@ def test_animate_writes_a_gif_of_one_frame_per_sample(capsys, tmp_path):
     ("argv", "fragment"),
     [
         (["--out", "a.png"], "give a .gif or .mp4 file name"),
-        (["--frames", "1000", "--periods", "3", "--out", "a.gif"], "is 3,000 frames, more than 2,000"),
+        (
+            ["--frames", "1000", "--periods", "3", "--out", "a.gif"],
+            "is 3,001 frames with the one closing the last period, more than 2,000",
+        ),
+        (["--frames", "2000", "--out", "a.gif"], "is 2,001 frames"),
         (["--frames", "1", "--out", "a.gif"], "--frames"),
         (["--out", "."], "--out"),
     ],

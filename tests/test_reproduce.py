@@ -206,3 +206,78 @@ def test_a_forged_manifest_cannot_make_a_run_delete_other_files(tmp_path):
     manifest.write_text("[1, 2")
     with pytest.raises(pc.DataError, match="unreadable"):
         reproduce(folder, quick=True, only=["table2"])
+
+
+@pytest.mark.parametrize(
+    "files",
+    [
+        "ab",  # a string, not a list: its letters are no names of ours
+        ["a", "figures/mine.png", "../outside", "/abs/path"],
+        [1, 2],
+    ],
+)
+def test_a_manifest_names_only_what_a_run_could_have_written(tmp_path, files):
+    folder = tmp_path / "r"
+    reproduce(folder, quick=True, only=["table2"])
+    (folder / "a").write_text("mine")
+    (folder / "figures" / "mine.png").write_text("mine")
+    (tmp_path / "outside").mkdir()
+    (folder / MANIFEST).write_text(json.dumps({"results": ["table2"], "files": files}))
+    try:
+        reproduce(folder, quick=True, only=["table2"], force=True)
+    except pc.DataError:
+        pass
+    assert (folder / "a").read_text() == "mine" and (folder / "figures" / "mine.png").read_text() == "mine"
+    assert (tmp_path / "outside").is_dir()
+
+
+def test_a_folder_in_the_way_of_an_output_is_refused_before_anything_moves(tmp_path):
+    folder = tmp_path / "r"
+    reproduce(folder, quick=True, only=["table2"])
+    before = {p: p.read_bytes() for p in folder.rglob("*") if p.is_file()}
+    (folder / "report.md").unlink()
+    (folder / "report.md").mkdir()
+    before.pop(folder / "report.md")
+    with pytest.raises(pc.DataError, match="report.md': it is a folder, not a file"):
+        reproduce(folder, quick=True, only=["table2", "fig15"])
+    assert {p: p.read_bytes() for p in folder.rglob("*") if p.is_file()} == before
+    assert not (folder / "figures" / "fig15.png").exists()
+
+
+def test_unusable_folders_are_refused_before_any_work(tmp_path):
+    afile = tmp_path / "afile"
+    afile.write_text("x")
+    with pytest.raises(pc.DataError, match="is a file, not a folder"):
+        reproduce(afile / "sub", quick=True, only=["table2"])
+    dangling = tmp_path / "dangling"
+    dangling.symlink_to(tmp_path / "nowhere")
+    with pytest.raises(pc.DataError, match="symlink to nothing"):
+        reproduce(dangling, quick=True, only=["table2"])
+    with pytest.raises(pc.DataError, match="give a folder"):
+        reproduce("", quick=True)
+
+
+def test_an_empty_folder_left_by_a_failed_run_is_not_in_the_way(tmp_path):
+    folder = tmp_path / "r"
+    (folder / "figures").mkdir(parents=True)  # what a run stopped on a full disk left
+    reproduce(folder, quick=True, only=["table2"])
+    assert (folder / "results.json").is_file()
+
+
+def test_the_api_takes_names_as_a_list_or_a_string_and_refuses_none(tmp_path):
+    with pytest.raises(pc.DataError, match="name at least one result"):
+        reproduce(tmp_path / "a", only=[])
+    with pytest.raises(pc.DataError, match="give names"):
+        reproduce(tmp_path / "b", only=[1])
+    done = reproduce(tmp_path / "c", quick=True, only="table2", formats="md")
+    assert set(done.files) == {"report.md", "results.json", "figures/table2.png", "figures/table2.pdf"}
+
+
+def test_the_recorded_command_writes_the_same_files_again(capsys, tmp_path):
+    code, _, err = run(
+        capsys, "reproduce", "--quick", "--only", "table2,table2", "--format", "md", "--out", tmp_path / "r"
+    )
+    assert code == 0, err
+    assert json.loads((tmp_path / "r" / "results.json").read_text())["command"] == (
+        "purcell reproduce --quick --only table2 --format md"
+    )

@@ -43,8 +43,8 @@ def register(commands: argparse._SubParsersAction) -> None:
         type=whole_number(2),
         default=60,
         metavar="N",
-        help=f"frames per period, at least 2; frames x periods at most {MAX_FRAMES:,} (default 60, "
-        f"{_FPS} frames a second)",
+        help=f"frames per period, at least 2; frames x periods below {MAX_FRAMES:,} (one more frame "
+        f"closes the last period; default 60, {_FPS} frames a second)",
     )
     p.add_argument("--out", type=file_name, required=True, metavar="F.gif|F.mp4", help="the animation file")
     p.add_argument("--json", action="store_true", help="print one JSON record (docs/records.md)")
@@ -62,12 +62,12 @@ def _animate(args: argparse.Namespace, out: io.TextIOBase) -> Report:
             f"--out {args.out!r}: an .mp4 needs ffmpeg, which is not installed here: write a .gif"
         )
     check_writable(args.out, "--out", inputs_of(args))
-    frames = args.frames * args.periods
+    frames = args.frames * args.periods + 1  # and one more, closing the last period
     if frames > MAX_FRAMES:
         raise DataError(
-            f"--frames {args.frames} x --periods {args.periods} is {frames:,} frames, more than "
-            f"{MAX_FRAMES:,}: "
-            "fewer frames per period, or fewer periods"
+            f"--frames {args.frames} x --periods {args.periods} is {frames:,} frames with the one closing "
+            "the "
+            f"last period, more than {MAX_FRAMES:,}: fewer frames per period, or fewer periods"
         )
     swimmer = resolve_swimmer(args.swimmer)
     choice = choose_gait(args.gait, args.amplitude)

@@ -59,12 +59,16 @@ def register(commands: argparse._SubParsersAction) -> None:
 
 
 def _command_line(args: argparse.Namespace) -> str:
+    from ..report._reproduce import FORMATS
+
     """The options that change what is written, as a command that writes the same files again."""
     words = ["purcell reproduce"]
     if args.quick:
         words.append("--quick")
     if args.only:
-        words.append(f"--only {','.join(args.only)}")
+        words.append(f"--only {','.join(dict.fromkeys(args.only))}")
+    if list(dict.fromkeys(args.format)) != list(FORMATS):
+        words.append(f"--format {','.join(dict.fromkeys(args.format))}")
     return " ".join(words)
 
 

@@ -13,7 +13,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import re
 import tempfile
 import time
 from collections.abc import Callable, Sequence
@@ -55,12 +54,6 @@ FORMATS = ("md", "html")
 #: The file that marks a folder as written by :func:`reproduce`, listing what it wrote.
 MANIFEST = ".purcell-reproduce.json"
 
-#: The names of the files a run writes: the only ones a later run removes (a manifest is a file anyone
-#: can edit: it cannot make a run delete anything else).
-_OURS = re.compile(
-    r"report\.(md|html)|results\.json|figures/[a-z0-9_]+\.(png|pdf)|animations/gait[1-5]_[a-z0-9]+\.(gif|mp4)"
-)
-
 
 @dataclass(frozen=True)
 class Settings:
@@ -90,35 +83,95 @@ class Reproduction:
     results: dict
 
 
+def _names(value, what: str) -> list[str]:
+    """A list of names from a sequence of them or one comma-separated string."""
+    if isinstance(value, str):
+        value = [v.strip() for v in value.split(",") if v.strip()]
+    try:
+        names = list(value)
+    except TypeError:
+        raise DataError(f"{what} {value!r}: give names, e.g. table2,fig15") from None
+    if not all(isinstance(n, str) for n in names):
+        raise DataError(f"{what} {names!r}: give names, e.g. table2,fig15")
+    return names
+
+
 def check_selection(only: Sequence[str] | None, formats: Sequence[str]) -> tuple[list[str], list[str]]:
-    """The results (in the note's order) and formats chosen; unknown names are refused."""
-    chosen = list(RESULTS) if not only else list(dict.fromkeys(only))
+    """The results (in the note's order) and formats chosen; unknown names, and an empty choice, are
+    refused (``only=None`` is every result)."""
+    chosen = list(RESULTS) if only is None else list(dict.fromkeys(_names(only, "--only")))
+    if not chosen:
+        raise DataError(f"--only: name at least one result, from {', '.join(RESULTS)}")
     unknown = [n for n in chosen if n not in RESULTS]
     if unknown:
         raise DataError(f"--only {','.join(unknown)}: not a result; choose from {', '.join(RESULTS)}")
-    formats = list(dict.fromkeys(formats))
+    formats = list(dict.fromkeys(_names(formats, "--format")))
     bad = [f for f in formats if f not in FORMATS]
     if bad or not formats:
         raise DataError(f"--format {','.join(bad) or '(none)'}: choose md, html or md,html")
     return [n for n in RESULTS if n in chosen], formats
 
 
+#: The figures a run can write (each as PNG and PDF), and the runs of its animations.
+_FIGURES = ("loops", "fig6_histories", "fig9_histories", "table1_scaling", "table2", "fig15", "snapshots")
+_FIGURES += tuple(f"curvature_{name}" for name in dict.fromkeys(r[1] for r in FIG6_RUNS + FIG9_RUNS))
+_ANIMATIONS = tuple(f"gait{r[0]}_{r[1]}" for r in FIG6_RUNS + FIG9_RUNS)
+
+#: Every name a run can write: the only files a later run removes (a manifest is a file anyone can
+#: edit: it cannot make a run delete anything else).
+OURS = frozenset(
+    ["report.md", "report.html", "results.json"]
+    + [f"figures/{stem}.{kind}" for stem in _FIGURES for kind in ("png", "pdf")]
+    + [f"animations/{stem}.{kind}" for stem in _ANIMATIONS for kind in ("gif", "mp4")]
+)
+
+
+def _writable_folder(folder: Path) -> None:
+    """Refuse, before any work, a folder that cannot be made or written: a file on the way, a dangling or
+    looping symlink, no permission."""
+    text = str(folder)
+    if folder.is_symlink() and not folder.exists():
+        raise DataError(f"--out {text!r} is a symlink to nothing (or a loop)")
+    if folder.exists():
+        if not folder.is_dir():
+            raise DataError(f"--out {text!r} is a file, not a folder")
+        if not os.access(folder, os.W_OK | os.X_OK):
+            raise DataError(f"--out {text!r}: no permission to write into it")
+        return
+    parent = folder.parent
+    while not parent.exists():
+        if parent.is_symlink():
+            raise DataError(f"--out {text!r}: {str(parent)!r} is a symlink to nothing (or a loop)")
+        parent = parent.parent
+    if not parent.is_dir():
+        raise DataError(f"--out {text!r}: {str(parent)!r} is a file, not a folder")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise DataError(f"--out {text!r}: no permission to make it in {str(parent)!r}")
+
+
 def check_folder(folder: Path, names: Sequence[str] = tuple(RESULTS), *, force: bool = False) -> set[str]:
-    """Refuse a folder that holds files :func:`reproduce` did not write, or an earlier reproduction with
-    results that this one (``names``) does not make, unless ``force``; return the files an earlier run
-    wrote there (to be replaced, or removed if this run does not write them)."""
-    if folder.exists() and not folder.is_dir():
-        raise DataError(f"--out {str(folder)!r} is a file, not a folder")
+    """Refuse a folder that cannot be written, that holds files :func:`reproduce` did not write, or an
+    earlier reproduction with results that this one (``names``) does not make, unless ``force``; return
+    the files an earlier run wrote there (to be replaced, or removed if this run does not write them)."""
+    if not str(folder).strip():
+        raise DataError("--out '': give a folder")
+    _writable_folder(folder)
     if not folder.exists():
         return set()
     manifest = folder / MANIFEST
+    if manifest.exists() and not manifest.is_file():
+        raise DataError(
+            f"--out {str(folder)!r}: its {MANIFEST} is not a file: remove it, or choose another folder"
+        )
     if manifest.is_file():
         try:
             earlier = json.loads(manifest.read_text())
-            files, made = set(earlier["files"]), list(earlier.get("results", RESULTS))
+            files, made = earlier["files"], earlier.get("results", list(RESULTS))
+            if not isinstance(files, list) or not isinstance(made, list):
+                raise TypeError
             if not all(isinstance(f, str) for f in files) or not all(isinstance(n, str) for n in made):
                 raise TypeError
-        except (ValueError, KeyError, TypeError, OSError):
+        except (ValueError, KeyError, TypeError, OSError, UnicodeDecodeError):
             if not force:
                 raise DataError(
                     f"--out {str(folder)!r}: its {MANIFEST} is unreadable: choose another folder, or --force"
@@ -130,8 +183,11 @@ def check_folder(folder: Path, names: Sequence[str] = tuple(RESULTS), *, force: 
                 f"--out {str(folder)!r} holds a reproduction with {', '.join(dropped)}, which this run "
                 "does not make and would remove: choose another folder, add them to --only, or --force"
             )
-        return files
-    others = sorted(p.name for p in folder.iterdir())
+        return {f for f in files if f in OURS}
+    # empty folders hold nothing of anyone's (a failed run may leave its figures/ behind)
+    others = sorted(
+        p.name for p in folder.iterdir() if not (p.is_dir() and not p.is_symlink() and not any(p.iterdir()))
+    )
     if others and not force:
         shown = ", ".join(others[:3]) + (", ..." if len(others) > 3 else "")
         raise DataError(
@@ -178,13 +234,32 @@ def reproduce(
     DataError
         An unknown result or format, or a folder that is not this function's to write.
     """
-    from .. import __version__
 
     names, formats = check_selection(only, formats)
-    folder = Path(folder)
+    if not isinstance(folder, str | os.PathLike) or not str(folder).strip():
+        raise DataError(f"--out {folder!r}: give a folder")
+    folder = Path(folder).expanduser()
     previous = check_folder(folder, names, force=force)
     settings = Settings.of(quick)
     say = progress or (lambda line, seconds: None)
+    try:
+        written, files, results = _made(names, formats, settings, command, say)
+    except OSError as e:  # the staging folder: a full or unwritable TMPDIR
+        where = getattr(e, "filename", None) or tempfile.gettempdir()
+        raise DataError(f"cannot write the staging files in {str(where)!r}: {e.strerror or e}") from None
+    try:
+        _put(folder, written, previous - set(written))
+    except OSError as e:
+        where = getattr(e, "filename", None) or folder
+        raise DataError(f"cannot write {str(where)!r}: {e.strerror or e}") from None
+    return Reproduction(folder, files, results)
+
+
+def _made(names, formats, settings, command, say) -> tuple[dict[str, bytes], tuple[str, ...], dict]:
+    """Every result computed, drawn and written into a staging folder; the files' bytes, their names and
+    the content of results.json."""
+    from .. import __version__
+
     with _budget.steps_reported(), tempfile.TemporaryDirectory(prefix="purcell-reproduce-") as staging:
         stage = Path(staging)
         note = _Note(stage, settings)
@@ -206,25 +281,55 @@ def reproduce(
             written["report.html"] = doc.html_page(note.blocks, stage, title).encode()
         files = tuple(sorted(written))
         written[MANIFEST] = (json.dumps({"results": names, "files": list(files)}, indent=2) + "\n").encode()
-        _put(folder, written, previous - set(written))
-    return Reproduction(folder, files, results)
+    return written, files, results
 
 
 def _put(folder: Path, written: dict[str, bytes], stale: set[str]) -> None:
     """Move every file into ``folder`` at once (:func:`purcell._output.write_files`), then remove the
-    files of an earlier run that this one does not write."""
+    files of an earlier run that this one does not write (only names in :data:`OURS`).
+
+    The manifest moves in with the others and lists the stale files too until they are gone, so that an
+    interruption between the two steps leaves a folder the next run recognises and tidies. Targets that
+    are not files are refused before anything moves; folders this run made are removed again if it
+    fails."""
+    stale = {n for n in stale if n in OURS}
     for name in written:
-        (folder / name).parent.mkdir(parents=True, exist_ok=True)
-    manifest = {MANIFEST: written[MANIFEST]}
-    write_files([(folder / n, data) for n, data in written.items() if n != MANIFEST])
-    for name in sorted(n for n in stale if _OURS.fullmatch(n)):  # never a name this run could not write
         target = folder / name
-        if target.is_file() and not target.is_symlink() and folder.resolve() in target.resolve().parents:
+        if target.exists() and not target.is_file():
+            raise DataError(f"cannot write {str(target)!r}: it is a folder, not a file")
+    made = []
+    try:
+        for sub in sorted({(folder / n).parent for n in written}, key=lambda p: len(p.parts)):
+            for p in [*reversed(sub.parents), sub]:
+                if not p.exists():
+                    p.mkdir()
+                    made.append(p)
+        listed = dict(written)
+        listed[MANIFEST] = _manifest(written, stale)
+        write_files([(folder / n, data) for n, data in listed.items()])
+    except BaseException:
+        for p in reversed(made):
+            try:
+                p.rmdir()
+            except OSError:
+                pass
+        raise
+    for name in sorted(stale):
+        target = folder / name
+        if target.is_file() and not target.is_symlink():
             target.unlink()
-    for sub in sorted({(folder / n).parent for n in stale if _OURS.fullmatch(n)}, reverse=True):
-        if sub != folder and sub.is_dir() and not any(sub.iterdir()):
+    for sub in (folder / "figures", folder / "animations"):
+        if sub.is_dir() and not sub.is_symlink() and not any(sub.iterdir()):
             sub.rmdir()
-    write_files([(folder / n, data) for n, data in manifest.items()])
+    if stale:
+        write_files([(folder / MANIFEST, written[MANIFEST])])
+
+
+def _manifest(written: dict[str, bytes], stale: set[str]) -> bytes:
+    """The manifest as it stands while ``stale`` files of an earlier run are still there."""
+    record = json.loads(written[MANIFEST])
+    record["files"] = sorted(set(record["files"]) | stale)
+    return (json.dumps(record, indent=2) + "\n").encode()
 
 
 def _settings_text(s: Settings, names: list[str]) -> str:
