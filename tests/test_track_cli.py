@@ -301,3 +301,83 @@ def test_markers_that_are_never_seen_are_named(capsys, tmp_path):
     path.write_text("\n".join(blanked) + "\n")
     refused = run(capsys, "track", path, "--period", "4", "--markers", "J1,J2", "--end-markers", "F,B")
     assert_refused(*refused, "marker 'F' is in no frame")
+
+
+def _rigid_body_take(path: Path, *, rotation_type: str, columns: str, rows) -> None:
+    """A Motive 1.23 take of one rigid body 'RB' at 50 Hz, metres: ``rows`` of (rotation..., x, y, z)."""
+    n = len(columns.split(","))
+    head = [
+        "Format Version,1.23,Take Name,rb,Capture Frame Rate,50.000000,Export Frame Rate,50.000000,"
+        f"Rotation Type,{rotation_type},Length Units,Meters,Coordinate Space,Global",
+        "",
+        ",Type," + ",".join(["Rigid Body"] * n),
+        ",Name," + ",".join(["RB"] * n),
+        ",ID," + ",".join(["1"] * n),
+        ",," + ",".join(["Rotation"] * (n - 3) + ["Position"] * 3),
+        "Frame,Time (Seconds)," + columns,
+    ]
+    body = [f"{f},{f / 50:.6f}," + ",".join(f"{v:.9f}" for v in row) for f, row in enumerate(rows)]
+    path.write_text("\n".join(head + body) + "\n")
+
+
+def test_a_rigid_body_in_euler_degrees_turns_as_its_angles_say(capsys, tmp_path):
+    """Turning at 0.1 rad/s about the vertical, Euler angles in degrees: theta grows 0.4 rad a period
+    of 4 s, and the centre, moving along X, moves along the body's x axis turned by theta."""
+    t = np.arange(0, 12.02, 0.02)
+    yaw = 0.1 * t
+    rows = [(0.0, np.degrees(a), 0.0, 0.01 * s, 0.05, 0.0) for a, s in zip(yaw, t)]
+    path = tmp_path / "euler.csv"
+    _rigid_body_take(path, rotation_type="XYZ", columns="X,Y,Z,X,Y,Z", rows=rows)
+    got = run_json(capsys, "track", path, "--period", "4", "--rigid-body", "RB", "--smooth", "1")
+    assert [p["theta"] for p in got["periods"]] == pytest.approx([0.4] * 3, abs=1e-9)
+    quaternions = Rotation.from_euler("y", yaw[:, None]).as_quat()
+    rows = [(*q, 0.01 * s, 0.05, 0.0) for q, s in zip(quaternions, t)]
+    # the columns in another order than Motive's: found by their axis labels, not by position
+    shuffled = [(r[3], r[0], r[1], r[2], r[6], r[5], r[4]) for r in rows]
+    path = tmp_path / "quaternion.csv"
+    _rigid_body_take(path, rotation_type="Quaternion", columns="W,X,Y,Z,Z,Y,X", rows=shuffled)
+    again = run_json(capsys, "track", path, "--period", "4", "--rigid-body", "RB", "--smooth", "1")
+    assert [p["theta"] for p in again["periods"]] == pytest.approx([0.4] * 3, abs=1e-9)
+
+
+def test_outputs_never_replace_an_input_nor_half_of_each_other(capsys, tmp_path):
+    take = tmp_path / "t.csv"
+    run_json(capsys, "synth", "--period", "4", "--periods", "4", "--end-markers", "--out", take)
+    original = take.read_bytes()
+    figs = tmp_path / "figs"
+    figs.mkdir()
+    (figs / "periods.png").symlink_to(take)
+    assert_refused(
+        *run(capsys, "track", take, "--period", "4", "--markers", "J1,J2", "--plot", figs), "input"
+    )
+    assert take.read_bytes() == original
+    (figs / "periods.png").unlink()
+    (figs / "shape.png").mkdir()
+    old = tmp_path / "old.csv"
+    old.write_text("OLD")
+    refused = run(
+        capsys, "track", take, "--period", "4", "--markers", "J1,J2", "--end-markers", "F,B",
+        "--plot", figs, "--csv", old,
+    )  # fmt: skip
+    assert_refused(*refused, "shape.png")
+    assert old.read_text() == "OLD" and not (figs / "history.png").exists()
+
+
+@pytest.mark.parametrize(
+    ("argv", "fragment"),
+    [
+        (["--period", "1e-300", "--markers", "J1,J2"], "a period needs at least 2"),
+        (["--period", "4", "--markers", "J1,J1"], "need two markers"),
+        (["--period", "4", "--markers", "J1,J2", "--end-markers", "J1,J2"], "other than the joint markers"),
+    ],
+)
+def test_periods_and_markers_that_cannot_work_are_refused(capsys, tmp_path, argv, fragment):
+    take = tmp_path / "t.csv"
+    run_json(capsys, "synth", "--period", "4", "--periods", "4", "--end-markers", "--out", take)
+    assert_refused(*run(capsys, "track", take, *argv), fragment)
+
+
+def test_a_frame_jump_that_would_make_a_huge_grid_is_refused():
+    frames = np.array([0, 1, 2, 10_000_000])
+    with pytest.raises(pc.DataError, match="the frames jump from 2 to 10000000"):
+        clean(frames, np.zeros((4, 3)), 100.0)

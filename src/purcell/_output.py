@@ -130,6 +130,9 @@ def write_files(outputs: list[tuple[str | Path, Content]]) -> None:
     was and no temporary file behind. New files get the permissions ``open(path, "w")`` would give them
     (those of the file replaced, or ``0o666`` less the umask).
     """
+    for path, _ in outputs:  # a folder in the way would fail its move after others had moved
+        if Path(os.path.realpath(path)).is_dir():
+            raise DataError(f"cannot write {str(path)!r}: it is a folder, not a file")
     created: list[str] = []
     try:
         ready: list[tuple[str, Path]] = []

@@ -78,9 +78,12 @@ def _angular_speed(text: str) -> float:
     try:
         if bare is not None and not bare.group(2):  # a bare number: deg/s, as every angle here
             body += "deg/s"
-        return regime.parse_quantity(body, "angular speed")
+        value = regime.parse_quantity(body, "angular speed")
     except DataError as e:
         raise argparse.ArgumentTypeError(str(e)) from None
+    if not 1e-9 <= value <= 1e9:  # rad/s: a limit a servo can have, and periods a float can hold
+        raise argparse.ArgumentTypeError(f"must be from 1e-9 to 1e9 rad/s, got {text.strip()!r}")
+    return value
 
 
 def _register_export(subparsers: argparse._SubParsersAction) -> None:

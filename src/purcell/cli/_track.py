@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import argparse
 import io
-import math
 from pathlib import Path
 
 import numpy as np
@@ -224,6 +223,15 @@ def _track(args: argparse.Namespace, out: io.TextIOBase) -> Report:
         check_writable(args.csv, "--csv", inputs)
     if args.plot is not None:
         _check_folder(args.plot)
+        names = FIGURES + (("shape.png",) if args.end_markers else ())
+        for name in (
+            names if Path(args.plot).is_dir() else ()
+        ):  # never over an input (also through a link), nor onto the --csv file
+            check_writable(
+                Path(args.plot) / name,
+                "--plot",
+                inputs + ((args.csv,) if args.csv not in (None, "-") else ()),
+            )
     swimmer = choice = None
     if args.compare_gait:
         swimmer = resolve_swimmer(args.compare_swimmer)
@@ -264,7 +272,11 @@ def _track(args: argparse.Namespace, out: io.TextIOBase) -> Report:
     if args.plot is not None:
         record["figures"] = [str(p) for p, _ in outputs if str(p).endswith(".png")]
     if args.csv == "-":  # the pose is the standard output; figures went to their files
-        out.write(_pose_csv(result).decode())
+        import io as _io
+
+        buffer = _io.BytesIO()
+        _pose_csv(result)(buffer)
+        out.write(buffer.getvalue().decode())
         return None
 
     def text(stream) -> None:
@@ -317,6 +329,10 @@ def _shown(v: float, digits: int = 4) -> str:
     return "0" if abs(v) < 1e-12 else f"{v:.{digits}g}"
 
 
+#: The figures of --plot DIR (and shape.png with end markers).
+FIGURES = ("history.png", "periods.png", "snapshots.png")
+
+
 def _check_folder(folder: str) -> None:
     p = Path(folder)
     if p.exists() and not p.is_dir():
@@ -330,19 +346,28 @@ def _check_folder(folder: str) -> None:
         raise DataError(f"--plot {folder!r}: cannot write into {str(parent)!r}")
 
 
-def _pose_csv(result) -> bytes:
+def _pose_csv(result):
+    """A function writing the cleaned pose per frame as CSV to a binary file, block by block (a take of
+    millions of frames never becomes one string)."""
     c = result.cleaned
     columns = ["t_s", "frame", "x_m", "y_m", "theta_rad"]
-    parts = [c.time, c.frames, c.pose[:, 0], c.pose[:, 1], c.pose[:, 2]]
+    table = [c.time, c.frames.astype(float), c.pose[:, 0], c.pose[:, 1], c.pose[:, 2]]
     if result.shape is not None:
         columns += ["phi1_rad", "phi2_rad"]
-        parts += [result.shape.pose[:, 0], result.shape.pose[:, 1]]
-    lines = [",".join(columns)]
-    for row in zip(*(p.tolist() for p in parts)):
-        lines.append(
-            ",".join("" if (isinstance(v, float) and not math.isfinite(v)) else repr(v) for v in row)
-        )
-    return ("\n".join(lines) + "\n").encode()
+        table += [result.shape.pose[:, 0], result.shape.pose[:, 1]]
+    values = np.column_stack(table)
+
+    def write(f) -> None:
+        f.write((",".join(columns) + "\n").encode())
+        for lo in range(0, len(values), 1 << 15):
+            rows = []
+            for row in values[lo : lo + (1 << 15)].tolist():
+                cells = [repr(v) if v == v else "" for v in row]  # v != v: NaN, an empty cell
+                cells[1] = str(int(row[1]))
+                rows.append(",".join(cells))
+            f.write(("\n".join(rows) + "\n").encode())
+
+    return write
 
 
 def _figures(result, folder: Path, gait, swimmer) -> list[tuple[Path, bytes]]:

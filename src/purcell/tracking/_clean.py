@@ -12,7 +12,9 @@ from .._errors import DataError
 
 __all__ = ["Gap", "Cleaned", "clean"]
 
-#: The most frames a take may span (frame jumps included): 10^8 frames is 11 days at 100 Hz.
+#: The most frames a take may span (frame jumps included): 10^8 frames is 11 days at 100 Hz. A take
+#: may also span at most ten times the frames it holds, or a million more: a jump that would make a
+#: small file a grid of gigabytes is refused, naming it.
 MAX_FRAMES = 100_000_000
 
 
@@ -92,8 +94,8 @@ def clean(
     """
     frames = np.asarray(frames, dtype=np.int64)
     values = np.asarray(values, dtype=float)
-    if not (np.isfinite(rate) and rate > 0):
-        raise DataError(f"the frame rate must be positive, got {rate!r}")
+    if not (np.isfinite(rate) and 1e-3 <= rate <= 1e7):
+        raise DataError(f"the frame rate must be from 0.001 to 10^7 Hz, got {rate!r}")
     if window < 1 or window % 2 == 0:
         raise DataError(f"--smooth {window}: give an odd number of frames, at least 1 (1: no smoothing)")
     if max_gap < 0:
@@ -107,9 +109,11 @@ def clean(
         k = int(np.argmax(steps <= 0))
         raise DataError(f"the frame numbers do not increase: frame {frames[k + 1]} follows frame {frames[k]}")
     span = int(frames[-1] - frames[0]) + 1
-    if span > MAX_FRAMES:
+    if span > min(MAX_FRAMES, max(10 * len(frames), len(frames) + 1_000_000)):
+        k = int(np.argmax(steps))
         raise DataError(
-            f"the take spans {span:,} frames (from {frames[0]} to {frames[-1]}), more than {MAX_FRAMES:,}"
+            f"the take spans {span:,} frames (from {frames[0]} to {frames[-1]}) but holds {len(frames):,}: "
+            f"the frames jump from {frames[k]} to {frames[k + 1]}; cut the take there"
         )
     grid = np.full((span, values.shape[1]), np.nan)
     grid[frames - frames[0]] = values

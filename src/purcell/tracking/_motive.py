@@ -81,7 +81,13 @@ def _header_lines(f, path: str) -> Iterator[tuple[int, str]]:
 
 
 def _cells(text: str) -> list[str]:
-    return next(csv.reader([text]), [])
+    try:
+        return next(csv.reader([text]), [])
+    except csv.Error:  # a lone CR inside a line (old Mac line ends), a stray quote
+        raise DataError(
+            f"a header line cannot be split into cells (a line break inside a cell: line ends of lone CRs?): "
+            f"{text[:60]!r}"
+        ) from None
 
 
 def _rate(meta: dict, key: str, path: str) -> float | None:

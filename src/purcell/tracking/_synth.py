@@ -84,7 +84,12 @@ def synthetic_take(
             raise DataError(f"{name} {value!r}: give a number at least 0")
     if dropout >= 1:
         raise DataError(f"--dropout {dropout!r}: give a probability below 1")
-    count = int(round(periods * period * rate)) + 1
+    if period * rate < 2:
+        raise DataError(
+            f"--rate {rate:g} Hz gives {period * rate:.3g} frames a period of {period:g} s: at least 2 are "
+            "needed"
+        )
+    count = int(math.floor(periods * period * rate + 1e-9)) + 1  # frames at i / rate up to K T
     if count > _budget.MAX_ROWS:
         raise DataError(
             f"{periods} periods of {period:g} s at {rate:g} Hz are {count:,} frames, more than "
@@ -141,12 +146,10 @@ def write_motive(take: Synthetic, stream: io.BufferedIOBase) -> None:
     block = 1 << 16
     for lo in range(0, n, block):
         hi = min(lo + block, n)
-        cells = np.char.mod("%.6f", values[lo:hi])
-        cells[~np.isfinite(values[lo:hi])] = ""
-        time = np.char.mod("%.6f", take.frames[lo:hi] / take.rate)
+        # Python's own formatting, not numpy's: a signal during numpy's string loops can be swallowed
         rows = [
-            f"{f},{t}," + ",".join(row)
-            for f, t, row in zip(take.frames[lo:hi].tolist(), time.tolist(), cells.tolist())
+            f"{f},{f / take.rate:.6f}," + ",".join("" if v != v else f"{v:.6f}" for v in row)
+            for f, row in zip(take.frames[lo:hi].tolist(), values[lo:hi].tolist())
         ]
         stream.write(("\n".join(rows) + "\n").encode())
         _budget.progress(f"writing the take, frame {hi:,} of {n:,}")

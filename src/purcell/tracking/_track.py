@@ -122,6 +122,10 @@ def _marker_columns(info: TakeInfo, name: str) -> tuple[Column, ...]:
     """The three position columns of a marker (a labelled marker, or a rigid body's marker), or, in a
     plain CSV, the columns ``NAME_x``, ``NAME_y``, ``NAME_z``."""
     if info.format == "csv":
+        lowered = [c.name.lower() for c in info.columns]
+        twice = sorted({n for n in lowered if lowered.count(n) > 1 and n.startswith(f"{name.lower()}_")})
+        if twice:
+            raise DataError(f"{info.path} has the column {twice[0]!r} twice (names are read case-blind)")
         names = {c.name.lower(): c for c in info.columns}
         wanted = [f"{name}_{a}".lower() for a in "xyz"]
         missing = [w for w in wanted if w not in names]
@@ -132,9 +136,10 @@ def _marker_columns(info: TakeInfo, name: str) -> tuple[Column, ...]:
                 f"{name}_x, {name}_y, {name}_z; the file has: {shown}"
             )
         return tuple(names[w] for w in wanted)
-    if name in info.markers() or name not in info.body_markers():
-        return info.columns_of("Marker", name, "Position")
-    return info.columns_of("Rigid Body Marker", name, "Position")
+    from ._motive import _by_axis
+
+    kind = "Marker" if name in info.markers() or name not in info.body_markers() else "Rigid Body Marker"
+    return _by_axis(info, info.columns_of(kind, name, "Position"), "XYZ", f"marker {name!r} position")
 
 
 def _frames_of(info: TakeInfo, samples) -> tuple[np.ndarray, float]:
@@ -228,6 +233,13 @@ def track(
     if markers is not None:
         if len(markers) != 2:
             raise DataError(f"--markers takes two markers (joint 1, then joint 2), got {len(markers)}")
+        if markers[0] == markers[1]:
+            raise DataError(f"--markers {markers[0]},{markers[1]}: joint 1 and joint 2 need two markers")
+        if end_markers and (len(set(end_markers)) != 2 or set(end_markers) & set(markers)):
+            raise DataError(
+                f"--end-markers {','.join(end_markers)}: two markers other than the joint markers "
+                f"{','.join(markers)}"
+            )
         names = tuple(markers) + (tuple(end_markers) if end_markers else ())
         columns = [c for name in names for c in _marker_columns(info, name)]
         if info.format == "csv":  # lengths in the unit the caller gave, converted to metres
@@ -238,6 +250,11 @@ def track(
         for k, name in enumerate(names):
             if not np.any(np.all(np.isfinite(v[:, 3 * k : 3 * k + 3]), axis=1)):
                 raise DataError(f"marker {name!r} is in no frame of {info.path}: all its cells are empty")
+        apart = np.linalg.norm(v[:, 0:3] - v[:, 3:6], axis=1)
+        close = apart < 1e-6  # 1 um: the heading between them is undefined: a missing sample
+        if np.all(close | ~np.isfinite(apart)):
+            raise DataError(f"the markers {markers[0]} and {markers[1]} coincide in every frame: no heading")
+        v[close, 0:6] = np.nan
         pose = pose_from_markers(v[:, 0:3], v[:, 3:6], plane)
         spread = _spread(v[:, 0:6].reshape(-1, 2, 3).reshape(-1, 3), plane)
         lengths = (_median_distance(v[:, 0:3], v[:, 3:6], plane),)
@@ -258,13 +275,12 @@ def track(
     elif rigid_body is not None:
         if end_markers:
             raise DataError("--end-markers needs the joint markers (--markers J1,J2), not a rigid body")
-        position = info.columns_of("Rigid Body", rigid_body, "Position")
-        rotation = info.columns_of("Rigid Body", rigid_body, "Rotation")
-        samples = read_columns(info, list(position) + list(rotation))
+        from ._motive import rigid_body as read_body
         from ._planar import planar
 
-        centre = planar(samples.values[:, :3], plane)
-        yaw = yaw_from_rotation(samples.values[:, 3:], info.rotation_type or "Quaternion", plane)
+        samples, rotation = read_body(info, rigid_body)  # Euler angles in rad, quaternions X, Y, Z, W
+        centre = planar(samples.values, plane)
+        yaw = yaw_from_rotation(rotation.values, info.rotation_type or "Quaternion", plane)
         pose = np.column_stack([centre, yaw])
         source = Source("rigid-body", (rigid_body,), plane)
     else:
@@ -276,6 +292,7 @@ def track(
         samples = type(samples)(samples.frames, v[:, 0], v)  # the time column named
         source = Source("pose-columns", tuple(pose_columns), "given")
     frames, rate = _frames_of(info, samples)
+    _check_period(period, rate, frames)
     cleaned = clean(frames, pose, rate, max_gap=max_gap, window=smooth)
     shape = None if ends is None else clean(frames, ends, rate, max_gap=max_gap, window=smooth)
     start_from, start_note, start = _start(cleaned, shape, gait, period, start)
@@ -297,6 +314,27 @@ def _spread(points: np.ndarray, plane: str) -> tuple[float, float]:
         return 0.0, 0.0
     extent = np.ptp(p, axis=0)
     return float(min(extent[i], extent[j])), float(extent[up])
+
+
+#: The most periods a take is cut into.
+MAX_PERIODS = 1_000_000
+
+
+def _check_period(period: float, rate: float, frames: np.ndarray) -> None:
+    """Refuse, before the take is put on its grid, a period under two frames or a take of more than
+    :data:`MAX_PERIODS` periods."""
+    if not (np.isfinite(period) and period > 0):
+        raise DataError(f"--period {period!r}: give a positive number of seconds")
+    if period * rate < 2:
+        raise DataError(
+            f"--period {period:g} s is {period * rate:.3g} frames at {rate:g} Hz: a period needs at least 2"
+        )
+    duration = float(frames[-1] - frames[0]) / rate
+    if duration / period > MAX_PERIODS:
+        raise DataError(
+            f"the take of {duration:g} s holds {duration / period:.3g} periods of {period:g} s, more than "
+            f"{MAX_PERIODS:,}"
+        )
 
 
 def _median_distance(a: np.ndarray, b: np.ndarray, plane: str) -> float:
