@@ -18,10 +18,10 @@ from clitools import PNG_MAGIC, assert_refused, run, run_json
 from purcell.tracking import clean, pose_from_markers, synthetic_take
 from purcell.tracking._track import estimate_start
 
-MOTIVE = Path(__file__).resolve().parents[2] / "shared" / "data" / "motive"
+MOTIVE = Path(__file__).resolve().parent / "data" / "motive"  # byte-exact copies: PROVENANCE.md there
 OLD = MOTIVE / "hmv-s16_sample_optitrack_take.csv"  # format 1.21: a rigid body, 120 Hz, metres, CRLF
 NEW = MOTIVE / "ha5dzs_test_markers_enabled.csv"  # format 1.23: 18 unlabeled markers, 360 Hz, mm
-real = pytest.mark.skipif(not OLD.exists(), reason="the real Motive exports are not beside the checkout")
+real = pytest.mark.skipif(not OLD.exists(), reason=f"the real Motive exports are not in {MOTIVE}")
 
 
 def test_a_synthetic_take_is_tracked_back_to_the_simulated_motion(capsys, tmp_path):

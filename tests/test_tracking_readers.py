@@ -1,7 +1,7 @@
 """The take readers (purcell.tracking._motive, ._take): two real Motive exports, generated edge cases.
 
-The real exports are in ``shared/data/motive`` beside the repository (PROVENANCE.md there says where
-each comes from); the expected values below are cells of those files, read by eye and by Python's csv.
+The real exports are byte-exact copies in ``tests/data/motive`` (PROVENANCE.md there says where each
+comes from and under which licence); the expected values below are cells of those files, read by eye and by Python's csv.
 """
 
 from __future__ import annotations
@@ -18,14 +18,14 @@ from purcell.tracking import _motive
 from purcell.tracking._motive import marker, plain_columns, read_columns, read_info, rigid_body, summary
 
 DATA = Path(__file__).resolve().parent / "data" / "tracking"
-REAL = Path(__file__).resolve().parents[2] / "shared" / "data" / "motive"
+REAL = Path(__file__).resolve().parent / "data" / "motive"  # byte-exact copies: PROVENANCE.md there
 V121 = REAL / "hmv-s16_sample_optitrack_take.csv"
 V123 = REAL / "ha5dzs_test_markers_enabled.csv"
 EULER = DATA / "motive_124_euler.csv"
 
 real = pytest.mark.skipif(
     not (V121.exists() and V123.exists()),
-    reason=f"the real Motive exports are not at {REAL} (shared/data/motive beside the repository)",
+    reason=f"the real Motive exports are not at {REAL}",
 )
 
 
