@@ -281,3 +281,37 @@ def test_the_recorded_command_writes_the_same_files_again(capsys, tmp_path):
     assert json.loads((tmp_path / "r" / "results.json").read_text())["command"] == (
         "purcell reproduce --quick --only table2 --format md"
     )
+
+
+def test_links_inside_the_folder_never_carry_a_write_or_a_removal_out_of_it(tmp_path):
+    folder = tmp_path / "r"
+    reproduce(folder, quick=True, only=["table2"])
+    mine = tmp_path / "my.md"
+    mine.write_text("MY NOTES")
+    (folder / "report.md").unlink()
+    (folder / "report.md").symlink_to(mine)
+    with pytest.raises(pc.DataError, match="report.md': it is a symbolic link"):
+        reproduce(folder, quick=True, only=["table2"])
+    assert mine.read_text() == "MY NOTES"
+    (folder / "report.md").unlink()
+    elsewhere = tmp_path / "ufig"
+    elsewhere.mkdir()
+    (elsewhere / "fig15.png").write_text("mine")
+    for f in (folder / "figures").iterdir():
+        f.unlink()
+    (folder / "figures").rmdir()
+    (folder / "figures").symlink_to(elsewhere)
+    (folder / MANIFEST).write_text(json.dumps({"results": ["table2"], "files": ["figures/fig15.png"]}))
+    with pytest.raises(pc.DataError, match="figures': it is a symbolic link"):
+        reproduce(folder, quick=True, only=["table2"])
+    assert (elsewhere / "fig15.png").read_text() == "mine" and sorted(elsewhere.iterdir()) == [
+        elsewhere / "fig15.png"
+    ]
+
+
+def test_a_manifest_too_deep_to_read_is_unreadable_not_a_crash(tmp_path):
+    folder = tmp_path / "r"
+    folder.mkdir()
+    (folder / MANIFEST).write_text("[" * 100000 + "]" * 100000)
+    with pytest.raises(pc.DataError, match="unreadable"):
+        reproduce(folder, quick=True, only=["table2"])

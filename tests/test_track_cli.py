@@ -381,3 +381,42 @@ def test_a_frame_jump_that_would_make_a_huge_grid_is_refused():
     frames = np.array([0, 1, 2, 10_000_000])
     with pytest.raises(pc.DataError, match="the frames jump from 2 to 10000000"):
         clean(frames, np.zeros((4, 3)), 100.0)
+
+
+def test_the_csv_is_never_one_of_the_figures(capsys, tmp_path):
+    take = tmp_path / "t.csv"
+    run_json(capsys, "synth", "--period", "4", "--periods", "4", "--out", take)
+    figs = tmp_path / "figs"
+    figs.mkdir()
+    refused = run(
+        capsys,
+        "track",
+        take,
+        "--period",
+        "4",
+        "--markers",
+        "J1,J2",
+        "--plot",
+        figs,
+        "--csv",
+        figs / "history.png",
+    )
+    assert_refused(*refused, "is one of the figures")
+    assert list(figs.iterdir()) == []
+    under_file = run(capsys, "track", take, "--period", "4", "--markers", "J1,J2", "--plot", take / "sub")
+    assert_refused(*under_file, "is a file, not a folder")
+
+
+def test_an_end_marker_on_its_joint_gives_no_shape(capsys, tmp_path):
+    take = tmp_path / "t.csv"
+    run_json(capsys, "synth", "--period", "4", "--periods", "4", "--end-markers", "--out", take)
+    rows = take.read_text().splitlines()
+    header = next(i for i, r in enumerate(rows) if r.startswith("Frame,"))
+    copied = rows[: header + 1]
+    for r in rows[header + 1 :]:
+        c = r.split(",")
+        copied.append(",".join(c[:8] + c[2:5] + c[11:]))  # F on J1 in every frame
+    path = tmp_path / "on_joint.csv"
+    path.write_text("\n".join(copied) + "\n")
+    refused = run(capsys, "track", path, "--period", "4", "--markers", "J1,J2", "--end-markers", "F,B")
+    assert_refused(*refused, "too few to follow the shape")

@@ -1,7 +1,8 @@
 """The take readers (purcell.tracking._motive, ._take): two real Motive exports, generated edge cases.
 
 The real exports are byte-exact copies in ``tests/data/motive`` (PROVENANCE.md there says where each
-comes from and under which licence); the expected values below are cells of those files, read by eye and by Python's csv.
+comes from and under which licence); the expected values below are cells of those files, read by eye
+and by Python's csv.
 """
 
 from __future__ import annotations

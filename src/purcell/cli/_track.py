@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import io
+import os
 from pathlib import Path
 
 import numpy as np
@@ -224,6 +225,10 @@ def _track(args: argparse.Namespace, out: io.TextIOBase) -> Report:
     if args.plot is not None:
         _check_folder(args.plot)
         names = FIGURES + (("shape.png",) if args.end_markers else ())
+        if args.csv not in (None, "-"):
+            csv_at = Path(args.csv).resolve()
+            if any(csv_at == (Path(args.plot) / n).resolve() for n in names):
+                raise DataError(f"--csv {args.csv!r} is one of the figures --plot {args.plot!r} writes")
         for name in (
             names if Path(args.plot).is_dir() else ()
         ):  # never over an input (also through a link), nor onto the --csv file
@@ -296,6 +301,12 @@ def _track(args: argparse.Namespace, out: io.TextIOBase) -> Report:
     return Report("track", record, text, swimmer, choice, units=units)
 
 
+def _listed(numbers: list[int], most: int = 12) -> str:
+    """``1, 4, 5``, or the first ``most`` and how many more."""
+    shown = ", ".join(map(str, numbers[:most]))
+    return shown + (f" and {len(numbers) - most:,} more" if len(numbers) > most else "")
+
+
 def _hints(result) -> list[str]:
     """What the numbers suggest was set wrong: a start that is not the gait's (the simulation's x and y
     far off while theta agrees: a conjugation), or no rotation at all (the plane, perhaps)."""
@@ -334,15 +345,20 @@ FIGURES = ("history.png", "periods.png", "snapshots.png")
 
 
 def _check_folder(folder: str) -> None:
+    """Refuse, before any work, a --plot folder that cannot be made or written into."""
     p = Path(folder)
+    if p.is_symlink() and not p.exists():
+        raise DataError(f"--plot {folder!r} is a symlink to nothing (or a loop)")
     if p.exists() and not p.is_dir():
         raise DataError(f"--plot {folder!r} is a file: give a folder for the figures")
     parent = p if p.exists() else p.parent
     while not parent.exists():
+        if parent.is_symlink():
+            raise DataError(f"--plot {folder!r}: {str(parent)!r} is a symlink to nothing (or a loop)")
         parent = parent.parent
-    import os
-
-    if not os.access(parent, os.W_OK):
+    if not parent.is_dir():
+        raise DataError(f"--plot {folder!r}: {str(parent)!r} is a file, not a folder")
+    if not os.access(parent, os.W_OK | os.X_OK):
         raise DataError(f"--plot {folder!r}: cannot write into {str(parent)!r}")
 
 
@@ -431,8 +447,7 @@ def _print_track(result, stream) -> None:
     print(
         f"  mean  {mean['x']:>12.5g}  {mean['y']:>12.5g}  {mean['theta']:>12.5g}   over {len(m.usable)} "
         "usable "
-        f"period{'s' if len(m.usable) != 1 else ''}"
-        + (f" ({', '.join(map(str, unused))} not used)" if unused else ""),
+        f"period{'s' if len(m.usable) != 1 else ''}" + (f" ({_listed(unused)} not used)" if unused else ""),
         file=stream,
     )
     print(f"  std   {std['x']:>12.5g}  {std['y']:>12.5g}  {std['theta']:>12.5g}", file=stream)

@@ -85,14 +85,17 @@ class Reproduction:
 
 def _names(value, what: str) -> list[str]:
     """A list of names from a sequence of them or one comma-separated string."""
+    example = "md,html" if what == "--format" else "table2,fig15"
+    if isinstance(value, bytes | bytearray | dict | set):
+        raise DataError(f"{what} {value!r}: give names, e.g. {example}")
     if isinstance(value, str):
         value = [v.strip() for v in value.split(",") if v.strip()]
     try:
         names = list(value)
     except TypeError:
-        raise DataError(f"{what} {value!r}: give names, e.g. table2,fig15") from None
+        raise DataError(f"{what} {value!r}: give names, e.g. {example}") from None
     if not all(isinstance(n, str) for n in names):
-        raise DataError(f"{what} {names!r}: give names, e.g. table2,fig15")
+        raise DataError(f"{what} {names!r}: give names, e.g. {example}")
     return names
 
 
@@ -171,7 +174,7 @@ def check_folder(folder: Path, names: Sequence[str] = tuple(RESULTS), *, force: 
                 raise TypeError
             if not all(isinstance(f, str) for f in files) or not all(isinstance(n, str) for n in made):
                 raise TypeError
-        except (ValueError, KeyError, TypeError, OSError, UnicodeDecodeError):
+        except (ValueError, KeyError, TypeError, OSError, RecursionError):
             if not force:
                 raise DataError(
                     f"--out {str(folder)!r}: its {MANIFEST} is unreadable: choose another folder, or --force"
@@ -293,9 +296,12 @@ def _put(folder: Path, written: dict[str, bytes], stale: set[str]) -> None:
     are not files are refused before anything moves; folders this run made are removed again if it
     fails."""
     stale = {n for n in stale if n in OURS}
-    for name in written:
+    for name in set(written) | stale:
         target = folder / name
-        if target.exists() and not target.is_file():
+        for p in [*reversed(target.relative_to(folder).parents[:-1]), Path(name)]:
+            if (folder / p).is_symlink():  # a link would carry the write, or a removal, out of the folder
+                raise DataError(f"cannot write {str(folder / p)!r}: it is a symbolic link; remove it")
+        if name in written and target.exists() and not target.is_file():
             raise DataError(f"cannot write {str(target)!r}: it is a folder, not a file")
     made = []
     try:

@@ -259,7 +259,11 @@ def track(
         spread = _spread(v[:, 0:6].reshape(-1, 2, 3).reshape(-1, 3), plane)
         lengths = (_median_distance(v[:, 0:3], v[:, 3:6], plane),)
         if end_markers:
+            on_joint = (np.linalg.norm(v[:, 6:9] - v[:, 0:3], axis=1) < 1e-6) | (
+                np.linalg.norm(v[:, 9:12] - v[:, 3:6], axis=1) < 1e-6
+            )
             ends = shape_from_markers(v[:, 6:9], v[:, 0:3], v[:, 3:6], v[:, 9:12], plane)
+            ends[on_joint] = np.nan  # an end marker on its joint gives no link direction
             seen = int(np.sum(np.all(np.isfinite(ends), axis=1)))
             if seen < 0.5 * len(ends):
                 raise DataError(
@@ -325,6 +329,8 @@ def _check_period(period: float, rate: float, frames: np.ndarray) -> None:
     :data:`MAX_PERIODS` periods."""
     if not (np.isfinite(period) and period > 0):
         raise DataError(f"--period {period!r}: give a positive number of seconds")
+    if not (np.isfinite(rate) and 1e-3 <= rate <= 1e7):
+        raise DataError(f"the take's frame rate must be from 0.001 to 10^7 Hz, got {rate!r}")
     if period * rate < 2:
         raise DataError(
             f"--period {period:g} s is {period * rate:.3g} frames at {rate:g} Hz: a period needs at least 2"
