@@ -201,8 +201,8 @@ def track(
         Markers on the free ends of links 1 and 2: the executed shape ``(phi1, phi2)``.
     start : float, optional
         The time (s from the first frame) of the gait's start; default: estimated from the end markers
-        where they and ``gait`` are given (the measured shape nearest the gait's start within the first
-        period), else the first frame.
+        where they and ``gait`` are given (the executed loop matched against the commanded one,
+        :func:`estimate_start`), else the first frame.
     smooth, max_gap, plane : as :func:`purcell.tracking.clean` and :func:`purcell.tracking.planar`
     length_unit : {"m", "cm", "mm"}, default "m"
         A plain CSV's length unit (a Motive export names its own).
@@ -256,7 +256,7 @@ def track(
             raise DataError(f"the markers {markers[0]} and {markers[1]} coincide in every frame: no heading")
         v[close, 0:6] = np.nan
         pose = pose_from_markers(v[:, 0:3], v[:, 3:6], plane)
-        spread = _spread(v[:, 0:6].reshape(-1, 2, 3).reshape(-1, 3), plane)
+        spread = _spread(v[:, 0:6].reshape(-1, 3), plane)  # both joint markers' points
         lengths = (_median_distance(v[:, 0:3], v[:, 3:6], plane),)
         if end_markers:
             on_joint = (np.linalg.norm(v[:, 6:9] - v[:, 0:3], axis=1) < 1e-6) | (
