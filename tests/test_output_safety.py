@@ -476,3 +476,23 @@ def test_messages_show_toml_values_as_toml_writes_them(capsys, tmp_path):
         "lengths = [8.4, 14, 14]\nradius = 0.25\n[[spheres]]\nlink = 1\noffset = [1e300, 0]\nradius = 1\n"
     )
     assert_refused(*run(capsys, "simulate", "--swimmer", far), "(an offset may also be 0)")
+
+
+@pytest.mark.parametrize(
+    ("name", "line", "status"), [("SIGINT", "interrupted", 130), ("SIGTERM", "terminated (SIGTERM)", 143)]
+)
+def test_a_signal_before_the_package_has_imported_is_one_line_too(name, line, status):
+    """The console script answers signals from its first moment (purcell_entry), before purcell.cli
+    has imported and installed its own handling: the same line, the same status, no traceback."""
+    code = (
+        "import os, signal, time, purcell_entry; purcell_entry.install(); "
+        f"os.kill(os.getpid(), signal.{name}); time.sleep(5)"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=30)
+    assert done.returncode == status and done.stderr == f"purcell: error: {line}\n"
+
+
+def test_the_console_script_runs_the_command_line():
+    code = "import sys, purcell_entry; sys.argv = ['purcell', '--version']; sys.exit(purcell_entry.main())"
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0 and done.stdout.startswith("purcell ")
