@@ -78,6 +78,30 @@ def check_writable(path: str | Path, what: str, inputs: tuple[str | Path, ...] =
     return target
 
 
+def check_folder_writable(folder: str | Path, what: str) -> None:
+    """Refuse, before any work is done, an output folder that cannot be made or written into: one that
+    is a file, a link to nothing (or a loop), a path through a file, or a place without permission.
+    The folder need not exist yet: then its nearest existing parent must take it."""
+    text, p = str(folder), Path(folder)
+    if p.is_symlink() and not p.exists():
+        raise DataError(f"{what} {text!r} is a symlink to nothing (or a loop)")
+    if p.exists():
+        if not p.is_dir():
+            raise DataError(f"{what} {text!r} is a file, not a folder")
+        if not os.access(p, os.W_OK | os.X_OK):
+            raise DataError(f"{what} {text!r}: no permission to write into it")
+        return
+    parent = p.parent
+    while not parent.exists():
+        if parent.is_symlink():
+            raise DataError(f"{what} {text!r}: {str(parent)!r} is a symlink to nothing (or a loop)")
+        parent = parent.parent
+    if not parent.is_dir():
+        raise DataError(f"{what} {text!r}: {str(parent)!r} is a file, not a folder")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise DataError(f"{what} {text!r}: no permission to make it in {str(parent)!r}")
+
+
 def _status(text: str, what: str) -> os.stat_result | None:
     """``os.stat(text)`` (links followed), or ``None`` if no file is there yet."""
     try:

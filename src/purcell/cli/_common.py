@@ -193,6 +193,33 @@ def whole_number(low: int, high: int | None = None, *, unit: str = "") -> Callab
     return parse
 
 
+def comma_names(count: int | None = None, label: str = "") -> Callable[[str], list[str]]:
+    """An argparse type: comma-separated names, stripped. With ``count``, exactly that many, none empty
+    (``label`` says what they are); without, at least one, empty ones (a trailing comma) dropped.
+
+    Examples
+    --------
+    >>> comma_names()("table2, fig15,")
+    ['table2', 'fig15']
+    >>> comma_names(2, "joint 1, joint 2")("J1")
+    Traceback (most recent call last):
+    ...
+    argparse.ArgumentTypeError: needs 2 comma-separated names (joint 1, joint 2), got 'J1'
+    """
+
+    def parse(text: str) -> list[str]:
+        names = [n.strip() for n in text.split(",")]
+        if count is None:
+            names = [n for n in names if n]
+            if not names:
+                raise argparse.ArgumentTypeError(f"needs comma-separated names, got {text!r}")
+        elif len(names) != count or not all(names):
+            raise argparse.ArgumentTypeError(f"needs {count} comma-separated names ({label}), got {text!r}")
+        return names
+
+    return parse
+
+
 def parse_part(parse: Callable[[str], T], part: str, whole: str, label: str = "") -> T:
     """``parse(part)`` for one part of a compound value, its message naming the part and the whole.
 

@@ -7,16 +7,8 @@ import io
 import sys
 from pathlib import Path
 
-from ._common import file_name, headless
+from ._common import comma_names, file_name, headless
 from ._report import Report
-
-
-def _names(text: str) -> list[str]:
-    """A comma-separated list (``fig6,table2``), names stripped; an empty list is an error."""
-    names = [n.strip() for n in text.split(",") if n.strip()]
-    if not names:
-        raise argparse.ArgumentTypeError(f"needs comma-separated names, got {text!r}")
-    return names
 
 
 def register(commands: argparse._SubParsersAction) -> None:
@@ -42,13 +34,13 @@ def register(commands: argparse._SubParsersAction) -> None:
     )
     p.add_argument(
         "--only",
-        type=_names,
+        type=comma_names(),
         metavar="NAME,...",
         help=f"make only these results, from {', '.join(RESULTS)} (default all)",
     )
     p.add_argument(
         "--format",
-        type=_names,
+        type=comma_names(),
         default=list(FORMATS),
         metavar="md,html",
         help="the formats of the report (default md,html)",

@@ -5,18 +5,18 @@ from __future__ import annotations
 
 import argparse
 import io
-import os
 from pathlib import Path
 
 import numpy as np
 
 from .._errors import DataError
-from .._output import check_writable, write_files
+from .._output import check_folder_writable, check_writable, write_files
 from ._common import (
     AMPLITUDE,
     add_gait_arguments,
     add_swimmer_argument,
     choose_gait,
+    comma_names,
     file_name,
     header,
     headless,
@@ -28,16 +28,6 @@ from ._common import (
 from ._report import Report
 
 _PLANE_HELP = "xz: Y up, Motive's default (x = X, y = -Z); xy: Z up (x = X, y = Y); yz: X up (x = Y, y = Z)"
-
-
-def _pair(label: str, count: int):
-    def parse(text: str) -> list[str]:
-        names = [n.strip() for n in text.split(",")]
-        if len(names) != count or not all(names):
-            raise argparse.ArgumentTypeError(f"needs {count} comma-separated names ({label}), got {text!r}")
-        return names
-
-    return parse
 
 
 def register(commands: argparse._SubParsersAction) -> None:
@@ -62,20 +52,20 @@ def register(commands: argparse._SubParsersAction) -> None:
     )
     source = p.add_mutually_exclusive_group()
     source.add_argument(
-        "--markers", type=_pair("joint 1, joint 2", 2), metavar="J1,J2", help="the joint markers"
+        "--markers", type=comma_names(2, "joint 1, joint 2"), metavar="J1,J2", help="the joint markers"
     )
     source.add_argument(
         "--rigid-body", metavar="NAME", help="a rigid body on the middle link (its x axis the heading)"
     )
     source.add_argument(
         "--pose-columns",
-        type=_pair("t, x, y, theta", 4),
+        type=comma_names(4, "t, x, y, theta"),
         metavar="t,x,y,theta",
         help="a plain CSV's pose columns",
     )
     p.add_argument(
         "--end-markers",
-        type=_pair("front, back", 2),
+        type=comma_names(2, "front, back"),
         metavar="F,B",
         help="markers on the free ends of links 1 and 2: the executed shape",
     )
@@ -223,7 +213,7 @@ def _track(args: argparse.Namespace, out: io.TextIOBase) -> Report:
     if args.csv not in (None, "-"):
         check_writable(args.csv, "--csv", inputs)
     if args.plot is not None:
-        _check_folder(args.plot)
+        check_folder_writable(args.plot, "--plot")
         names = FIGURES + (("shape.png",) if args.end_markers else ())
         if args.csv not in (None, "-"):
             csv_at = Path(args.csv).resolve()
@@ -293,7 +283,7 @@ def _track(args: argparse.Namespace, out: io.TextIOBase) -> Report:
             )
         if args.csv is not None:
             print(f"the cleaned pose per frame written to {args.csv}", file=stream)
-        for hint in _hints(result):
+        for hint in record["hints"]:
             print(f"note     {hint}", file=stream)
 
     record["hints"] = _hints(result)
@@ -342,24 +332,6 @@ def _shown(v: float, digits: int = 4) -> str:
 
 #: The figures of --plot DIR (and shape.png with end markers).
 FIGURES = ("history.png", "periods.png", "snapshots.png")
-
-
-def _check_folder(folder: str) -> None:
-    """Refuse, before any work, a --plot folder that cannot be made or written into."""
-    p = Path(folder)
-    if p.is_symlink() and not p.exists():
-        raise DataError(f"--plot {folder!r} is a symlink to nothing (or a loop)")
-    if p.exists() and not p.is_dir():
-        raise DataError(f"--plot {folder!r} is a file: give a folder for the figures")
-    parent = p if p.exists() else p.parent
-    while not parent.exists():
-        if parent.is_symlink():
-            raise DataError(f"--plot {folder!r}: {str(parent)!r} is a symlink to nothing (or a loop)")
-        parent = parent.parent
-    if not parent.is_dir():
-        raise DataError(f"--plot {folder!r}: {str(parent)!r} is a file, not a folder")
-    if not os.access(parent, os.W_OK | os.X_OK):
-        raise DataError(f"--plot {folder!r}: cannot write into {str(parent)!r}")
 
 
 def _pose_csv(result):

@@ -206,6 +206,19 @@ def plot_trajectory(
     return ax
 
 
+def three_axes(axes=None) -> list:
+    """The three axes of a time history (``x``, ``y``, ``theta``): those given, or a new figure of three
+    rows sharing the time axis."""
+    if axes is None:
+        import matplotlib.pyplot as plt
+
+        _, axes = plt.subplots(3, 1, sharex=True, layout="constrained")
+    axes = list(np.asarray(axes, dtype=object).ravel())
+    if len(axes) != 3:
+        raise ValueError(f"give three axes (x, y, theta), got {len(axes)}")
+    return axes
+
+
 def plot_history(trajectory: Trajectory, axes=None, *, l0: float = 1.0):
     """``x / l0``, ``y / l0`` and ``theta`` (deg) against time (s), on three axes sharing the time axis.
 
@@ -225,13 +238,7 @@ def plot_history(trajectory: Trajectory, axes=None, *, l0: float = 1.0):
     -------
     sequence of three Axes
     """
-    if axes is None:
-        import matplotlib.pyplot as plt
-
-        _, axes = plt.subplots(3, 1, sharex=True, layout="constrained")
-    axes = list(np.asarray(axes, dtype=object).ravel())
-    if len(axes) != 3:
-        raise ValueError(f"give three axes (x, y, theta), got {len(axes)}")
+    axes = three_axes(axes)
     t = trajectory.time
     values = (trajectory.x / l0, trajectory.y / l0, np.degrees(trajectory.theta))
     labels = (r"$x / l_0$", r"$y / l_0$", r"$\theta$ (deg)")

@@ -13,7 +13,7 @@ from .._history import Trajectory
 from .._paths import ShapePath
 from .._swimmer import Swimmer
 from ..analysis._gait_structure import GaitStructure
-from ._motion import _axes, _plain_ticks, number, plot_gait, plot_swimmer, snapshot_indices
+from ._motion import _axes, _plain_ticks, number, plot_gait, plot_swimmer, snapshot_indices, three_axes
 
 __all__ = [
     "GAIT_COLORS",
@@ -186,13 +186,7 @@ def plot_period_history(
         The final value reads ``x_f/l0 = 0.2686`` (4 significant figures; ``0`` where it is below
         ``1e-12`` of the largest value of that quantity along the history, i.e. zero to rounding).
     """
-    if axes is None:
-        import matplotlib.pyplot as plt
-
-        _, axes = plt.subplots(3, 1, sharex=True, layout="constrained")
-    axes = list(np.asarray(axes, dtype=object).ravel())
-    if len(axes) != 3:
-        raise ValueError(f"give three axes (x, y, theta), got {len(axes)}")
+    axes = three_axes(axes)
     t = trajectory.time
     values = (trajectory.x / l0, trajectory.y / l0, trajectory.theta)
     labels = (r"$x / l_0$", r"$y / l_0$", r"$\theta$ (rad)")

@@ -23,7 +23,7 @@ import numpy as np
 
 from .. import _budget
 from .._errors import DataError
-from .._output import write_files
+from .._output import check_folder_writable, write_files
 from . import _document as doc
 from . import _results
 from ._paper import FIG6_RUNS, FIG9_RUNS, TABLE2_SETTINGS
@@ -129,36 +129,13 @@ OURS = frozenset(
 )
 
 
-def _writable_folder(folder: Path) -> None:
-    """Refuse, before any work, a folder that cannot be made or written: a file on the way, a dangling or
-    looping symlink, no permission."""
-    text = str(folder)
-    if folder.is_symlink() and not folder.exists():
-        raise DataError(f"--out {text!r} is a symlink to nothing (or a loop)")
-    if folder.exists():
-        if not folder.is_dir():
-            raise DataError(f"--out {text!r} is a file, not a folder")
-        if not os.access(folder, os.W_OK | os.X_OK):
-            raise DataError(f"--out {text!r}: no permission to write into it")
-        return
-    parent = folder.parent
-    while not parent.exists():
-        if parent.is_symlink():
-            raise DataError(f"--out {text!r}: {str(parent)!r} is a symlink to nothing (or a loop)")
-        parent = parent.parent
-    if not parent.is_dir():
-        raise DataError(f"--out {text!r}: {str(parent)!r} is a file, not a folder")
-    if not os.access(parent, os.W_OK | os.X_OK):
-        raise DataError(f"--out {text!r}: no permission to make it in {str(parent)!r}")
-
-
 def check_folder(folder: Path, names: Sequence[str] = tuple(RESULTS), *, force: bool = False) -> set[str]:
     """Refuse a folder that cannot be written, that holds files :func:`reproduce` did not write, or an
     earlier reproduction with results that this one (``names``) does not make, unless ``force``; return
     the files an earlier run wrote there (to be replaced, or removed if this run does not write them)."""
     if not str(folder).strip():
         raise DataError("--out '': give a folder")
-    _writable_folder(folder)
+    check_folder_writable(folder, "--out")
     if not folder.exists():
         return set()
     manifest = folder / MANIFEST

@@ -209,7 +209,8 @@ def track(
     gait : ShapePath, optional
         The commanded gait (for the start estimate).
     info : TakeInfo, optional
-        The header, already read.
+        The header, already read (a plain CSV's with its length unit: ``length_unit`` is then not
+        applied again).
 
     Returns
     -------
@@ -222,9 +223,10 @@ def track(
         )
     if length_unit not in METRES:
         raise DataError(f"--length-unit {length_unit!r}: choose {', '.join(METRES)}")
-    info = read_info(path) if info is None else info
-    if info.format == "csv" and length_unit != "m":
-        info = read_info(info.path, length_unit=length_unit)
+    if info is None:  # a plain CSV's header is read again with its length unit
+        info = read_info(path)
+        if info.format == "csv" and length_unit != "m":
+            info = read_info(path, length_unit=length_unit)
     if info.format != "csv" and pose_columns is not None:
         raise DataError(
             f"--pose-columns reads a plain CSV; {info.path} is a Motive export: use --markers or --rigid-body"
