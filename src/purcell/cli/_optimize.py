@@ -1,15 +1,13 @@
 """``purcell optimize``: the Fourier gait that maximises an objective, written as a gait file.
 
 The work is :func:`purcell.optimize.optimize_gait`; this module parses, refuses bad requests before any
-work, writes the gait (a ``kind = "fourier"`` file that ``purcell simulate --gait`` reads) and the
-figure, and reports. Options the optimiser core does not (yet) take are refused by name, so the command
-works with every version of it.
+work, writes the gait (a ``kind = "fourier"`` file that ``purcell simulate --gait`` reads), with
+``--design-links`` the designed swimmer's file, and the figure, and reports.
 """
 
 from __future__ import annotations
 
 import argparse
-import inspect
 import io
 import json
 import math
@@ -23,7 +21,7 @@ import numpy as np
 from .. import _budget
 from .._errors import DataError, PurcellWarning
 from .._output import check_writable, write_files
-from .._records import gait_to_dict
+from .._records import gait_to_dict, swimmer_to_dict
 from .._swimmer import Swimmer
 from ._common import (
     add_swimmer_argument,
@@ -102,7 +100,14 @@ def register(commands: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--design-links",
         action="store_true",
-        help="optimise the link lengths too (total length fixed)",
+        help="optimise the link lengths too, at the swimmer's total length, and write the designed swimmer "
+        "to --swimmer-out",
+    )
+    p.add_argument(
+        "--swimmer-out",
+        type=file_name,
+        metavar="SWIMMER.toml",
+        help="with --design-links: the swimmer file to write (default: beside --out, GAIT.swimmer.toml)",
     )
     p.add_argument(
         "--starts",
@@ -121,6 +126,18 @@ def register(commands: argparse._SubParsersAction) -> None:
         metavar="N",
         help="SLSQP iterations per start (default 200)",
     )
+    where = p.add_mutually_exclusive_group()
+    where.add_argument(
+        "--workers",
+        type=whole_number(1, 1024),
+        metavar="N",
+        help="run the starts in N local worker processes (default 1: in this process)",
+    )
+    where.add_argument(
+        "--scheduler",
+        metavar="tcp://HOST:PORT",
+        help="run the starts on this Dask distributed scheduler (needs purcell[distributed])",
+    )
     p.add_argument("--out", required=True, type=file_name, metavar="GAIT.toml", help="the gait file to write")
     p.add_argument(
         "--keep-best",
@@ -135,25 +152,6 @@ def register(commands: argparse._SubParsersAction) -> None:
         help="the loop over the constraint curvature (or a chain's joint angles) and the objective history",
     )
     p.set_defaults(run=_optimize)
-
-
-def _core():
-    from ..optimize import optimize_gait
-
-    return optimize_gait
-
-
-def _accepts(function, name: str) -> bool:
-    try:
-        return name in inspect.signature(function).parameters
-    except (TypeError, ValueError):
-        return False
-
-
-def _core_objectives() -> tuple[str, ...]:
-    from .. import optimize
-
-    return tuple(getattr(optimize, "OBJECTIVES", ("displacement", "efficiency")))
 
 
 def _target(text: str, swimmer_unit: str) -> tuple[float, float, float]:
@@ -174,11 +172,10 @@ def _target(text: str, swimmer_unit: str) -> tuple[float, float, float]:
 
 def _check_request(args: argparse.Namespace, swimmer: Swimmer) -> dict:
     """The keyword arguments of the core for this command line, every bad request refused first."""
-    optimize_gait = _core()
+    from ..optimize import check_request
+
     if args.objective not in OBJECTIVES:
         raise DataError(f"--objective must be one of {', '.join(OBJECTIVES)}, got {args.objective!r}")
-    if args.objective not in _core_objectives():
-        raise DataError(f"--objective {args.objective} is not available yet in this version of purcell")
     options: dict = dict(harmonics=args.harmonics, bound=args.bounds, starts=args.starts, seed=args.seed)
     options["maxiter"] = args.maxiter
     unit = swimmer.length_unit or "the length unit"
@@ -194,47 +191,64 @@ def _check_request(args: argparse.Namespace, swimmer: Swimmer) -> dict:
                 f"--symmetry applies to three-link swimmers (two joint angles); {swimmer.name} has "
                 f"{swimmer.n_joints} joint angles"
             )
-        if not _accepts(optimize_gait, "symmetry"):
-            raise DataError("--symmetry is not available yet in this version of purcell")
         options["symmetry"] = args.symmetry
     if args.design_links:
-        if not _accepts(optimize_gait, "design_links"):
-            raise DataError("--design-links is not available yet: the link lengths cannot be optimised")
         options["design_links"] = True
+    elif args.swimmer_out is not None:
+        raise DataError("--swimmer-out goes with --design-links (the designed swimmer's file)")
     if args.starts == 0 and args.harmonics == 1:
         raise DataError(
             "--starts 0 needs --harmonics 2 or more (the ladder from K - 1 is then the one start)"
         )
-    check = _check_function()
-    if check is not None:
-        try:
-            check(swimmer, args.objective, **options)
-        except TypeError:  # a check of another signature: the core checks again when it runs
-            pass
+    check_request(
+        swimmer,
+        args.objective,
+        args.harmonics,
+        options.get("symmetry"),
+        options.get("target"),
+        args.bounds,
+        design_links=args.design_links,
+    )
     return options
 
 
-def _check_function():
-    from .. import optimize
-
-    return getattr(optimize, "check_request", None)
+def _swimmer_out(args: argparse.Namespace) -> str | None:
+    """The designed swimmer's file: ``--swimmer-out``, or ``GAIT.swimmer.toml`` beside ``--out``."""
+    if not args.design_links:
+        return None
+    if args.swimmer_out is not None:
+        return args.swimmer_out
+    out = Path(args.out)
+    return str(out.with_name(out.stem + ".swimmer.toml"))
 
 
 def _check_outputs(args: argparse.Namespace) -> None:
     check_writable(args.out, "--out", inputs_of(args))
     if Path(args.out).suffix.lower() != ".toml":
         raise DataError(f"--out {args.out!r}: give a .toml file name (a gait file)")
+    named = {"--out": args.out}
+    swimmer_out = _swimmer_out(args)
+    if swimmer_out is not None:
+        check_writable(swimmer_out, "--swimmer-out", inputs_of(args))
+        if Path(swimmer_out).suffix.lower() != ".toml":
+            raise DataError(f"--swimmer-out {swimmer_out!r}: give a .toml file name (a swimmer file)")
+        named["--swimmer-out"] = swimmer_out
     if args.plot:
         check_plot_path(args.plot, inputs_of(args))
-        if Path(args.plot).resolve() == Path(args.out).resolve():
-            raise DataError(f"--out and --plot name the same file {args.plot!r}")
+        named["--plot"] = args.plot
+    seen: dict[Path, str] = {}
+    for option, name in named.items():
+        where = Path(name).resolve()
+        if where in seen:
+            raise DataError(f"{seen[where]} and {option} name the same file {name!r}")
+        seen[where] = option
 
 
 def _optimize(args: argparse.Namespace, out: io.TextIOBase) -> Report:
     _check_outputs(args)
     swimmer = resolve_swimmer(args.swimmer)
     options = _check_request(args, swimmer)
-    optimum = _run(swimmer, args.objective, options)
+    optimum = _run(swimmer, args.objective, options, _executor(args))
     if not optimum.success:
         why = f"the optimiser did not converge ({_reason(optimum)})"
         if not args.keep_best:
@@ -246,18 +260,38 @@ def _optimize(args: argparse.Namespace, out: io.TextIOBase) -> Report:
             PurcellWarning,
             stacklevel=1,
         )
-    files = [(args.out, gait_file(swimmer, optimum).encode())]
+    designed = optimum.swimmer if optimum.designed else swimmer
+    files = [(args.out, gait_file(designed, optimum).encode())]
+    swimmer_out = _swimmer_out(args)
+    if swimmer_out is not None:
+        files.append((swimmer_out, swimmer_file(designed, optimum).encode()))
     if args.plot:
-        files.append((args.plot, _figure(args.plot, swimmer, optimum)))
+        files.append((args.plot, _figure(args.plot, designed, optimum)))
     write_files(files)
     return Report(
         "optimize",
         _results(args, optimum),
-        lambda stream: _print_text(args, swimmer, optimum, stream),
-        swimmer,
+        lambda stream: _print_text(args, designed, optimum, stream),
+        designed,
         gait_to_dict(optimum.path),
         units=_UNITS,
     )
+
+
+def _executor(args: argparse.Namespace):
+    """Where the starts run: ``--scheduler``, ``--workers N`` (N > 1), or this process (``None``)."""
+    from ..sweep import DaskExecutor, LocalExecutor
+
+    if args.scheduler is not None:
+        from ..sweep._executors import quiet_dask_loggers
+
+        quiet_dask_loggers()  # one line on failure, not a log
+        executor = DaskExecutor(args.scheduler)
+        executor.check()  # before any work: an unreachable scheduler is refused at once
+        return executor
+    if args.workers is not None and args.workers > 1:
+        return LocalExecutor(args.workers)
+    return None
 
 
 def _reason(optimum) -> str:
@@ -267,27 +301,72 @@ def _reason(optimum) -> str:
     return message if "success" not in message.lower() else f"{message}, but no start is a physical gait"
 
 
-def _run(swimmer: Swimmer, objective: str, options: dict):
-    """The core's run, with a progress line on stderr every so often while it lasts."""
-    optimize_gait = _core()
+def _run(swimmer: Swimmer, objective: str, options: dict, executor=None):
+    """The core's run, with a line on stderr after each start and every so often while one lasts."""
+    from ..optimize import optimize_gait
+
     done = threading.Event()
     clock = time.monotonic()
     what = f"optimising {objective}, K = {options['harmonics']}, {options['starts']} random starts"
+    last = [clock]
+
+    def progress(line: str) -> None:
+        last[0] = time.monotonic()
+        if last[0] - clock >= _budget.PROGRESS_AFTER:
+            _budget.announce(f"{line}, {last[0] - clock:.0f} s so far")
 
     def heartbeat() -> None:
         wait = _budget.PROGRESS_AFTER
         while not done.wait(wait):
-            _budget.announce(f"{what}: {time.monotonic() - clock:.0f} s so far")
+            if time.monotonic() - last[0] >= wait - 0.5:
+                _budget.announce(f"{what}: {time.monotonic() - clock:.0f} s so far")
             wait = _HEARTBEAT
 
     thread = threading.Thread(target=heartbeat, daemon=True)
     with _budget.steps_reported():  # the kernel's own progress lines would say nothing of the optimiser
         thread.start()
         try:
-            return optimize_gait(swimmer, objective, **options)
+            return optimize_gait(swimmer, objective, executor=executor, progress=progress, **options)
         finally:
             done.set()
             thread.join()
+            if executor is not None and hasattr(executor, "release"):
+                executor.release()
+
+
+def swimmer_file(swimmer: Swimmer, optimum) -> str:
+    """The text of a swimmer file of the designed ``swimmer`` (every float exact): what
+    :func:`purcell._config.load_swimmer` reads back as ``swimmer``."""
+    record = swimmer_to_dict(swimmer)
+    ratios = ", ".join(f"{v / swimmer.l0:.6g}" for v in swimmer.chain_lengths)
+    lines = [
+        f"# written by purcell optimize --design-links: the {optimum.objective} optimum, K = "
+        f"{optimum.layout.harmonics}, d/L = {optimum.displacement!r}, efficiency = {optimum.efficiency!r}",
+        f"# link lengths front to back over the frame link's: {ratios}",
+        f"name = {json.dumps(record['name'])}",
+    ]
+    if "lengths" in record:
+        lines.append(f"lengths = [{', '.join(_float(v) for v in record['lengths'])}]  # middle, front, back")
+    else:
+        lines.append(f"chain_lengths = [{', '.join(_float(v) for v in record['chain_lengths'])}]")
+        lines.append(f"frame_link = {record['frame_link']}")
+    lines += [
+        f"radius = {_float(record['radius'])}",
+        f"length_unit = {json.dumps(record['length_unit'])}",
+        f"viscosity = {_float(record['viscosity'])}",
+        f"drag = {json.dumps(record['drag'])}",
+        f"drag_ratio = {_float(record['drag_ratio'])}",
+        f"link_drag = [{', '.join('true' if b else 'false' for b in record['link_drag'])}]",
+    ]
+    for sphere in record["spheres"]:
+        lines += [
+            "",
+            "[[spheres]]",
+            f"link = {sphere['link']}",
+            f"offset = [{', '.join(_float(v) for v in sphere['offset'])}]",
+            f"radius = {_float(sphere['radius'])}",
+        ]
+    return "\n".join(lines) + "\n"
 
 
 def gait_file(swimmer: Swimmer, optimum) -> str:
@@ -346,6 +425,20 @@ def _results(args: argparse.Namespace, optimum) -> dict:
         "wall_time": optimum.wall_time,
         "out": args.out,
         "plot": args.plot,
+        **_design_results(args, optimum),
+    }
+
+
+def _design_results(args: argparse.Namespace, optimum) -> dict:
+    """With ``--design-links``: the lengths reached (chain order, front to back), their ratios to the
+    frame link, and the swimmer file."""
+    if not optimum.designed:
+        return {}
+    swimmer = optimum.swimmer
+    return {
+        "link_lengths": list(swimmer.chain_lengths),
+        "link_ratios": [v / swimmer.l0 for v in swimmer.chain_lengths],
+        "swimmer_out": _swimmer_out(args),
     }
 
 
@@ -375,7 +468,17 @@ def _print_text(args: argparse.Namespace, swimmer: Swimmer, optimum, out) -> Non
         f"{' '.join(str(optimum.message).split())}",
         file=out,
     )
+    if optimum.designed:
+        lengths = ", ".join(f"{v:.6g}" for v in swimmer.chain_lengths)
+        ratios = ", ".join(f"{v / swimmer.l0:.4f}" for v in swimmer.chain_lengths)
+        print(
+            f"  link lengths, front to back = {lengths} {unit} (over the frame link: {ratios}), total "
+            f"{swimmer.total_length:.6g}",
+            file=out,
+        )
     print(f"gait written to {args.out}", file=out)
+    if optimum.designed:
+        print(f"designed swimmer written to {_swimmer_out(args)}", file=out)
     if args.plot:
         print(f"figure written to {args.plot}", file=out)
 

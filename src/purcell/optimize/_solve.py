@@ -32,8 +32,10 @@ is returned with the history of every start.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -45,6 +47,7 @@ from .._geometry import clashing, find_clash
 from .._motion import net_motion
 from .._paths import ShapePath
 from .._swimmer import Swimmer
+from ._clearance import clearance, clearance_gradient, clearance_length_gradient
 from ._objectives import DEFAULT_NODES, DEFAULT_SAMPLES, ObjectiveValue, measures
 from ._parameters import FourierParameters
 
@@ -98,6 +101,8 @@ class StartResult:
     turning : int or None
         For two joint angles, the turning number of the loop in the shape plane (``+-1`` for a simple
         loop run once; a loop run ``k`` times has ``+-k``); ``None`` for other chains.
+    lengths : tuple of float or None
+        With ``design_links``: the link lengths reached, in chain order (front to back).
     """
 
     start: np.ndarray
@@ -113,6 +118,7 @@ class StartResult:
     wall_time: float
     clash: bool
     turning: int | None
+    lengths: tuple[float, ...] | None = None
 
     @property
     def physical(self) -> bool:
@@ -168,6 +174,11 @@ class GaitOptimum:
         The joint-angle limits used (the clash-free box by default).
     clash_free : bool
         No links pass through one another along ``path`` (:func:`purcell.find_clash`).
+    swimmer : Swimmer
+        The swimmer of the gait: the one given, or with ``design_links`` the designed one (named
+        ``"<name>, designed"``).
+    designed : bool
+        Whether the link lengths were optimised (``design_links``).
     """
 
     objective: str
@@ -197,6 +208,8 @@ class GaitOptimum:
     energy: float = math.nan
     bound: np.ndarray | None = None
     clash_free: bool = True
+    swimmer: Swimmer | None = None
+    designed: bool = False
 
     @property
     def harmonics(self) -> int:
@@ -205,39 +218,106 @@ class GaitOptimum:
 
 
 class _Problem:
-    """Objective and constraints of one run in the reduced coordinates ``r`` (``p = Z r``: the phase fix
-    and the symmetry), with the last evaluations cached (SLSQP asks for the value and the gradient of a
-    point separately; one batched call gives both)."""
+    """Objective and constraints of one run in the unknowns ``z = (r, s)``: ``p = Z r`` the gait (the phase
+    fix and the symmetry in ``Z``) and, with ``design``, ``s`` the link-length fractions of the links
+    other than the frame link (:func:`designed_swimmer`). The last evaluations are cached (SLSQP asks
+    for the value and the gradient of a point separately; one batched call gives both).
 
-    def __init__(
-        self,
-        swimmer: Swimmer,
-        layout: FourierParameters,
-        objective: str,
-        options: dict,
-        Z: np.ndarray,
-        metric: bool,
-    ):
-        self.swimmer, self.layout, self.objective, self.options = swimmer, layout, objective, options
-        self.Z, self.metric = Z, metric
-        self.cache: dict[bytes, object] = {}
+    Gradients along ``r`` are exact (the complex step, :func:`~purcell.optimize.measures`); along ``s``
+    they are central differences of the same fixed-degree computation at :data:`DESIGN_STEP` (a smooth
+    function of the lengths: no adaptive step to difference), good to about ``1e-10``.
+    """
+
+    def __init__(self, request: _Request):
+        self.request = request
+        self.swimmer, self.objective = request.swimmer, request.objective
+        self.layout = FourierParameters(request.swimmer.n_joints, request.harmonics)
+        self.options = dict(
+            direction=request.direction, nodes=request.nodes, samples=request.samples, backend=request.backend
+        )
+        self.Z = self.layout.reduced_basis(request.symmetry)
+        self.m = self.Z.shape[1]
+        self.nd = request.swimmer.n_links - 1 if request.design else 0
+        self.metric = request.objective in ("efficiency", "target") or request.energy_bound is not None
+        self.cache: dict[tuple, object] = {}
         self.evaluations = 0
 
-    def measures(self, r: np.ndarray):
-        """The :class:`~purcell.optimize.Measures` of ``p = Z r``, gradients with respect to ``r``."""
-        key = np.asarray(r, dtype=float).tobytes()
+    # ---- the unknowns --------------------------------------------------------------------------
+
+    def split(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return z[: self.m], z[self.m :]
+
+    def gait(self, z: np.ndarray) -> np.ndarray:
+        """The full parameter vector ``p = Z r``."""
+        return self.Z @ self.split(z)[0]
+
+    def swimmer_at(self, z_or_s: np.ndarray, *, whole: bool = True) -> Swimmer:
+        """The swimmer of the unknowns ``z`` (or of the fractions ``s`` with ``whole=False``)."""
+        if not self.nd:
+            return self.swimmer
+        s = self.split(z_or_s)[1] if whole else z_or_s
+        return designed_swimmer(self.swimmer, s)
+
+    def _cached(self, kind: str, z: np.ndarray, compute):
+        key = (kind, np.asarray(z, dtype=float).tobytes())
         if key not in self.cache:
-            if len(self.cache) > 8:
+            if len(self.cache) > 16:
                 self.cache.clear()
-            self.cache[key] = measures(
-                self.swimmer, self.layout, self.Z @ r, metric=self.metric, directions=self.Z, **self.options
-            )
-            self.evaluations += 1
+            self.cache[key] = compute()
         return self.cache[key]
 
-    def evaluate(self, r: np.ndarray) -> tuple[float, np.ndarray]:
-        """``(value, gradient)`` of the objective to maximise at ``r``."""
-        m = self.measures(r)
+    # ---- the quantities ------------------------------------------------------------------------
+
+    def measures(self, z: np.ndarray):
+        """The :class:`~purcell.optimize.Measures` at ``z``, gradients with respect to ``z``."""
+
+        def compute():
+            self.evaluations += 1
+            r, s = self.split(z)
+            p = self.Z @ r
+            m = measures(
+                self.swimmer_at(z), self.layout, p, metric=self.metric, directions=self.Z, **self.options
+            )
+            return self._with_design(m, p, s) if self.nd else m
+
+        return self._cached("measures", z, compute)
+
+    def _with_design(self, m, p: np.ndarray, s: np.ndarray):
+        """``m`` with the central differences along the length fractions appended to every gradient."""
+        none = np.zeros((self.layout.size, 0))
+        sides = []
+        for k in range(self.nd):
+            e = np.zeros(self.nd)
+            e[k] = DESIGN_STEP
+            sides.append(
+                [
+                    measures(
+                        designed_swimmer(self.swimmer, s + sign * e),
+                        self.layout,
+                        p,
+                        metric=self.metric,
+                        directions=none,
+                        **self.options,
+                    )
+                    for sign in (1.0, -1.0)
+                ]
+            )
+        fields = {}
+        for name in m._fields:
+            value = getattr(m, name)
+            if isinstance(value, ObjectiveValue):
+                d = [
+                    (getattr(plus, name).value - getattr(minus, name).value) / (2 * DESIGN_STEP)
+                    for plus, minus in sides
+                ]
+                fields[name] = ObjectiveValue(
+                    value.value, np.concatenate([value.gradient, np.stack(d, axis=1)], 1)
+                )
+        return m._replace(**fields)
+
+    def evaluate(self, z: np.ndarray) -> tuple[float, np.ndarray]:
+        """``(value, gradient)`` of the objective to maximise at ``z``."""
+        m = self.measures(z)
         if self.objective == "efficiency":
             return float(m.efficiency.value[0]), m.efficiency.gradient[0]
         if self.objective == "rotation":
@@ -249,34 +329,93 @@ class _Problem:
         L = self.swimmer.total_length
         return float(m.displacement.value[0] / L), m.displacement.gradient[0] / L
 
-    def reported(self, r: np.ndarray) -> float:
+    def reported(self, z: np.ndarray) -> float:
         """The objective as reported: ``d / L``, ``eta``, ``|theta|`` or the energy ``Lambda^2``."""
-        value = self.evaluate(r)[0]
+        value = self.evaluate(z)[0]
         return -value if self.objective == "target" else value
 
     def equalities(self, components: tuple[int, ...], goal: np.ndarray):
         """Constraint functions ``(x, y, theta)[components] - goal`` and their Jacobian."""
 
-        def fun(r: np.ndarray) -> np.ndarray:
-            m = self.measures(r)
+        def fun(z: np.ndarray) -> np.ndarray:
+            m = self.measures(z)
             return np.array([float((m.x, m.y, m.theta)[c].value[0]) for c in components]) - goal
 
-        def jac(r: np.ndarray) -> np.ndarray:
-            m = self.measures(r)
+        def jac(z: np.ndarray) -> np.ndarray:
+            m = self.measures(z)
             return np.array([(m.x, m.y, m.theta)[c].gradient[0] for c in components])
 
         return fun, jac
 
-    def energy(self, r: np.ndarray) -> ObjectiveValue:
+    def energy(self, z: np.ndarray) -> ObjectiveValue:
         """``Lambda^2``: the energy of one period of duration 1 with the best timing."""
-        lam = self.measures(r).metric_length
+        lam = self.measures(z).metric_length
         return ObjectiveValue(lam.value**2, 2 * lam.value[:, None] * lam.gradient)
 
-    def fun(self, r: np.ndarray) -> float:
-        return -self.evaluate(r)[0]
+    def clearance(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Every distance check of :func:`purcell.find_clash`'s rule at the bound sample times, less the
+        rods' diameter (``>= 0`` where the links stay apart), and its Jacobian with respect to ``z``."""
 
-    def jac(self, r: np.ndarray) -> np.ndarray:
-        return -self.evaluate(r)[1]
+        def compute():
+            r, s = self.split(z)
+            swimmer = self.swimmer_at(z)
+            B = self._sample_basis()
+            phi = B @ (self.Z @ r)  # (T, J)
+            value = clearance(swimmer, phi).reshape(-1)
+            grad = np.einsum("tcj,tjs->tcs", clearance_gradient(swimmer, phi), B) @ self.Z
+            grad = grad.reshape(value.size, self.m)
+            if self.nd:
+                by_length = clearance_length_gradient(swimmer, phi)  # (T, C, N), chain order
+                f = swimmer.frame_index
+                others = [k for k in range(swimmer.n_links) if k != f]
+                L = self.swimmer.total_length
+                ds = L * (by_length[..., others] - by_length[..., [f]])
+                grad = np.concatenate([grad, ds.reshape(value.size, self.nd)], axis=1)
+            return value, grad
+
+        return self._cached("clearance", z, compute)
+
+    def _sample_basis(self) -> np.ndarray:
+        n = self.request.bound_samples
+        return self.layout.basis(2 * math.pi * np.arange(n) / n)
+
+    def fun(self, z: np.ndarray) -> float:
+        return -self.evaluate(z)[0]
+
+    def jac(self, z: np.ndarray) -> np.ndarray:
+        return -self.evaluate(z)[1]
+
+
+#: Step of the central differences along the link-length fractions (``--design-links``).
+DESIGN_STEP = 1e-6
+#: Smallest share of the total length that a designed link may have.
+MIN_FRACTION = 0.05
+
+
+def length_fractions(swimmer: Swimmer) -> np.ndarray:
+    """The shares of the total length of every link but the frame link, in chain order (front to back):
+    the design unknowns of ``--design-links``."""
+    L, f = swimmer.total_length, swimmer.frame_index
+    return np.array([c / L for k, c in enumerate(swimmer.chain_lengths) if k != f])
+
+
+def designed_swimmer(swimmer: Swimmer, fractions: object, *, name: str | None = None) -> Swimmer:
+    """``swimmer`` with the links other than the frame link given the shares ``fractions`` of its total
+    length (chain order, front to back) and the frame link the rest; everything else as it was.
+
+    Examples
+    --------
+    >>> from purcell import EQUAL3
+    >>> designed_swimmer(EQUAL3, [0.4, 0.4]).link_lengths  # (middle, front, back)
+    (0.19999999999999996, 0.4, 0.4)
+    """
+    s = np.asarray(fractions, dtype=float)
+    L, f = swimmer.total_length, swimmer.frame_index
+    chain = [float(v) * L for v in s]
+    chain.insert(f, (1.0 - float(np.sum(s))) * L)
+    lengths = (chain[1], chain[0], chain[2]) if swimmer.frame_link is None else tuple(chain)
+    extra = {} if name is None else {"name": name}
+    return dataclasses.replace(swimmer, link_lengths=lengths, **extra)
 
 
 def _bound_rows(layout: FourierParameters, bound: np.ndarray | None, samples: int):
@@ -334,7 +473,16 @@ def _check_bound(bound: object, joints: int) -> np.ndarray | None:
             f"bound must be positive joint-angle limits in radians, at most 2 pi, got {bound!r} "
             "(angles in the Python API are radians: numpy.radians(...) of degrees)"
         )
+    if np.any(b < MIN_BOUND):
+        raise GaitError(
+            f"bound {float(np.min(b))!r} rad is below {MIN_BOUND:g} rad: a gait within it moves less than "
+            f"about {MIN_BOUND**2:g} of the swimmer's length per period, lost in the integrator's rounding"
+        )
     return b
+
+
+#: Smallest joint-angle bound (rad): the net motion scales as the bound squared.
+MIN_BOUND = 1e-3
 
 
 #: Margin (rad) kept inside the clash-free box: the bounds hold at sampled times only.
@@ -420,6 +568,7 @@ def check_request(
     bound: object | None = None,
     *,
     energy_bound: float | None = None,
+    design_links: bool = False,
 ) -> None:
     """Refuse a request :func:`optimize_gait` cannot serve, with one line saying why, before any work.
 
@@ -433,7 +582,8 @@ def check_request(
         ``theta``, types 4 and 5 ``theta`` (no rotation objective, no target with those components);
         type 3 turns about a fixed point, so with ``theta = 0`` (the displacement and efficiency
         objectives impose it) it does not move at all; types 2, 3 and 5 need two harmonics or more (one
-        gives a segment, no area).
+        gives a segment, no area); ``design_links`` on a swimmer with spheres, with a symmetry type, or
+        for the efficiency of a swimmer without uniform drag.
     ModelError
         An unknown swimmer name.
     """
@@ -452,10 +602,17 @@ def check_request(
         if target is None:
             raise GaitError("the target objective needs target=(x, y, theta), the net motion per period")
         goal = _check_target(target)
+        if not np.any(goal):
+            raise GaitError(
+                "target (0, 0, 0) is standing still: the gait of least energy that reaches it is no motion "
+                "at all; give a net motion to reach"
+            )
     elif target is not None:
         raise GaitError(f"target is only for the target objective, not {objective!r}")
     if energy_bound is not None and not (math.isfinite(float(energy_bound)) and float(energy_bound) > 0):
         raise GaitError(f"energy_bound must be a positive energy per period, got {energy_bound!r}")
+    if design_links:
+        _check_design(swimmer, objective, symmetry)
     if symmetry is None:
         return
     if isinstance(symmetry, bool) or not isinstance(symmetry, (int, np.integer)) or symmetry not in CANCELS:
@@ -481,6 +638,30 @@ def check_request(
                 raise GaitError(f"{why} cancels {_NAMES[c]}: it cannot reach {_NAMES[c]} = {goal[c]:g}")
         if symmetry == 3 and _has_symmetry(swimmer, 3) and goal[2] == 0 and np.any(goal[:2] != 0):
             raise GaitError(f"{why} is a rotation about a fixed point: with theta = 0 it does not move")
+
+
+def _check_design(swimmer: Swimmer, objective: str, symmetry: int | None) -> None:
+    if swimmer.spheres:
+        raise GaitError(
+            f"design_links designs slender links; the swimmer {swimmer.name!r} has spheres, whose places on "
+            "links of new lengths are not defined"
+        )
+    if symmetry is not None:
+        raise GaitError(
+            f"design_links with a symmetry type: the designed links need not keep the symmetry that gait "
+            f"type {symmetry} needs; optimise the lengths without --symmetry"
+        )
+    if objective == "efficiency" and swimmer.drag_model != "uniform":
+        raise GaitError(
+            f"design_links for efficiency needs uniform drag (one c_t for the towed swimmer); the swimmer "
+            f"{swimmer.name!r} has {swimmer.drag_model} drag, whose c_t changes with each link's length"
+        )
+    lowest = MIN_FRACTION * swimmer.total_length
+    if lowest <= 2 * swimmer.radius:
+        raise GaitError(
+            f"design_links keeps each link at least {MIN_FRACTION:g} of the total length, {lowest:g}, which "
+            f"is not more than the rods' diameter {2 * swimmer.radius:g} on {swimmer.name!r}"
+        )
 
 
 def _polish(
@@ -523,52 +704,135 @@ def _polish(
     return r
 
 
-def _run_start(
-    problem: _Problem,
-    r0: np.ndarray,
-    constraints: list,
-    equalities: list,
-    maxiter: int,
-    ftol: float,
-    bound: np.ndarray | None,
-    bound_samples: int,
-) -> StartResult:
+@dataclass(frozen=True, eq=False)
+class _Request:
+    """Everything one start needs, as plain values (a start may run in another process: it rebuilds the
+    problem from this, :func:`_solve_start`)."""
+
+    swimmer: Swimmer
+    objective: str
+    harmonics: int
+    limit: np.ndarray | None
+    symmetry: int | None
+    target: tuple[float, float, float] | None
+    energy_bound: float | None
+    maxiter: int
+    ftol: float
+    direction: object | None
+    nodes: int
+    samples: int
+    bound_samples: int
+    rotation_free: bool
+    backend: str | None
+    clearance: bool
+    design: bool
+
+
+def _constraints(problem: _Problem) -> tuple[list[dict], list]:
+    """SLSQP's constraints of a problem (every one with its Jacobian in ``z``) and its equalities."""
+    request, swimmer = problem.request, problem.swimmer
+    constraints: list[dict] = []
+    rows = _bound_rows(problem.layout, request.limit, request.bound_samples)
+    if rows is not None:
+        A = np.concatenate([rows[0] @ problem.Z, np.zeros((rows[0].shape[0], problem.nd))], axis=1)
+        c = rows[1]
+        constraints.append({"type": "ineq", "fun": lambda z: c - A @ z, "jac": lambda z: -A, "linear": True})
+    if problem.nd:  # the frame link keeps its share too: 1 - sum(s) >= MIN_FRACTION
+        a = np.concatenate([np.zeros(problem.m), -np.ones(problem.nd)])
+        constraints.append(
+            {
+                "type": "ineq",
+                "fun": lambda z: np.array([1.0 - MIN_FRACTION + a @ z]),
+                "jac": lambda z: a[None, :],
+                "linear": True,
+            }
+        )
+    if request.clearance:
+        constraints.append(
+            {
+                "type": "ineq",
+                "fun": lambda z: problem.clearance(z)[0],
+                "jac": lambda z: problem.clearance(z)[1],
+            }
+        )
+    cancelled = _cancelled(swimmer, request.symmetry)
+    if request.objective == "rotation" and request.symmetry == 3 and _has_symmetry(swimmer, 3):
+        components, goal = (), np.zeros(0)  # a rotation about a fixed point already (optimize_gait)
+    elif request.objective == "rotation":
+        components, goal = (0, 1), np.zeros(2)
+    elif request.objective == "target":
+        components = tuple(i for i in range(3) if i not in cancelled)
+        goal = np.asarray(request.target, dtype=float)[list(components)]
+    elif request.rotation_free and 2 not in cancelled:
+        components, goal = (2,), np.zeros(1)
+    else:
+        components, goal = (), np.zeros(0)
+    equalities = []
+    if components:
+        fun, jac = problem.equalities(components, goal)
+        equalities.append((fun, jac))
+        constraints.append({"type": "eq", "fun": fun, "jac": jac})
+    if request.energy_bound is not None:
+        E = float(request.energy_bound)
+        constraints.append(
+            {
+                "type": "ineq",
+                "fun": lambda z: E - problem.energy(z).value,
+                "jac": lambda z: -problem.energy(z).gradient,
+            }
+        )
+    return constraints, equalities
+
+
+def _solve_start(item: tuple[_Request, np.ndarray]) -> StartResult:
+    """One SLSQP run of ``item = (request, z0)``: a top-level function, so that an executor's worker
+    process can run it (:meth:`purcell.sweep.LocalExecutor.run`)."""
+    request, z0 = item
+    problem = _Problem(request)
+    constraints, equalities = _constraints(problem)
+    return _run_start(problem, np.asarray(z0, dtype=float), constraints, equalities)
+
+
+def _run_start(problem: _Problem, z0: np.ndarray, constraints: list, equalities: list) -> StartResult:
+    request = problem.request
     clock = time.perf_counter()
     history: list[float] = []
     before = problem.evaluations
     linear = [c for c in constraints if c["type"] == "ineq" and c.get("linear")]
 
-    def inside(r: np.ndarray) -> bool:
-        return all(np.all(c["fun"](r) >= 0) for c in linear)
+    def inside(z: np.ndarray) -> bool:
+        return all(np.all(c["fun"](z) >= 0) for c in linear) and _fractions_ok(problem, z)
 
-    def record(r: np.ndarray) -> None:
-        history.append(problem.reported(r))
+    def record(z: np.ndarray) -> None:
+        history.append(problem.reported(z))
 
     if problem.objective in ("rotation", "target"):  # onto the equalities first: SLSQP from far off them
-        r0 = _polish(problem, r0, equalities, inside, steps=30, tol=1e-10)  # tends to shrink the gait to zero
+        z0 = _polish(problem, z0, equalities, inside, steps=30, tol=1e-10)  # tends to shrink the gait to zero
+    bounds = [(-COEFFICIENT_LIMIT, COEFFICIENT_LIMIT)] * problem.m + [(MIN_FRACTION, 1.0)] * problem.nd
     result = minimize(
         problem.fun,
-        r0,
+        z0,
         jac=problem.jac,
         method="SLSQP",
         constraints=constraints,
-        bounds=[(-COEFFICIENT_LIMIT, COEFFICIENT_LIMIT)] * r0.size,
+        bounds=bounds,
         callback=record,
-        options={"maxiter": maxiter, "ftol": ftol},
+        options={"maxiter": request.maxiter, "ftol": request.ftol},
     )
-    r = _polish(problem, np.asarray(result.x, dtype=float), equalities, None)
-    layout, Z = problem.layout, problem.Z
-    p = Z @ r
+    z = _polish(problem, np.asarray(result.x, dtype=float), equalities, lambda z: _fractions_ok(problem, z))
+    layout = problem.layout
+    p = problem.gait(z)
     residual = max(
         [0.0]
-        + [float(np.max(np.abs(c["fun"](r)))) for c in constraints if c["type"] == "eq"]
-        + [float(np.max(-c["fun"](r), initial=0.0)) for c in constraints if c["type"] == "ineq"]
+        + [float(np.max(np.abs(c["fun"](z)))) for c in constraints if c["type"] == "eq"]
+        + [float(np.max(-c["fun"](z), initial=0.0)) for c in constraints if c["type"] == "ineq"]
     )
-    excess = _bound_excess(layout, p, bound, bound_samples)
+    excess = _bound_excess(layout, p, request.limit, request.bound_samples)
+    swimmer = problem.swimmer_at(z)
     return StartResult(
-        Z @ r0,
+        problem.gait(z0),
         p,
-        problem.reported(r),
+        problem.reported(z),
         int(result.nit),
         problem.evaluations - before,
         bool(result.success),
@@ -577,9 +841,18 @@ def _run_start(
         excess[1],
         tuple(history),
         time.perf_counter() - clock,
-        find_clash(problem.swimmer, layout.to_path(p)) is not None,
+        find_clash(swimmer, layout.to_path(p)) is not None,
         _turning(layout, p),
+        swimmer.chain_lengths if problem.nd else None,
     )
+
+
+def _fractions_ok(problem: _Problem, z: np.ndarray) -> bool:
+    """Whether ``z``'s link-length shares make a swimmer (each at least :data:`MIN_FRACTION`)."""
+    if not problem.nd:
+        return True
+    s = problem.split(z)[1]
+    return bool(np.all(s >= MIN_FRACTION - 1e-12) and 1.0 - np.sum(s) >= MIN_FRACTION - 1e-12)
 
 
 def optimize_gait(
@@ -594,6 +867,7 @@ def optimize_gait(
     target: object | None = None,
     clash: bool = True,
     energy_bound: float | None = None,
+    design_links: bool = False,
     maxiter: int = 200,
     ftol: float = 1e-12,
     direction: object | None = None,
@@ -603,6 +877,8 @@ def optimize_gait(
     bound_samples: int = 64,
     rotation_free: bool = True,
     ladder: bool = True,
+    executor: object | None = None,
+    progress: Callable[[str], None] | None = None,
     backend: str | None = None,
 ) -> GaitOptimum:
     """The Fourier gait of ``harmonics`` per joint that optimises ``objective``, by multistart SLSQP.
@@ -620,7 +896,8 @@ def optimize_gait(
     bound : float or array_like of shape (J,), optional
         Joint-angle limits ``|phi_j| <= bound_j``, radians. Default with ``clash=True``: the largest
         box in which no links pass through one another (:func:`clash_free_bound`) less
-        :data:`CLASH_MARGIN`; with ``clash=False``, none.
+        :data:`CLASH_MARGIN`, and none with ``design_links`` (the clearance constraint then keeps the
+        links apart, whatever their lengths); with ``clash=False``, none.
     starts : int, default 4
         Random starting gaits (seeded by ``seed``), after those of ``initial``.
     seed : int, default 0
@@ -635,13 +912,21 @@ def optimize_gait(
     target : (float, float, float), optional
         For ``objective="target"``: ``(x, y, theta)`` per period, swimmer length unit and radians.
     clash : bool, default True
-        Keep the links from passing through one another: the joint angles stay in the clash-free box
-        (above), and a start whose gait clashes anyway (:func:`purcell.find_clash`) is not chosen.
+        Keep the links from passing through one another. Within the default clash-free box they
+        cannot; with a wider ``bound``, or with ``design_links``, every distance of
+        :func:`purcell.find_clash`'s rule at the ``bound_samples`` times is kept at least the rods'
+        diameter (an inequality constraint). A start whose gait clashes anyway (between those times)
+        is not chosen.
     energy_bound : float, optional
         Upper bound on the energy per period with the best timing at period 1 (``Lambda^2``, in
         viscosity x length^3 / time units), an inequality constraint.
+    design_links : bool, default False
+        Optimise the link lengths jointly with the gait, at the swimmer's total length: the unknowns
+        gain the shares of the total length of every link but the frame link
+        (:func:`length_fractions`; each link keeps at least :data:`MIN_FRACTION`). Needs a swimmer
+        without spheres; for ``efficiency``, uniform drag. The optimum's ``swimmer`` has the lengths.
     maxiter : int, default 200
-        SLSQP iterations per start.
+        SLSQP iterations per start (and per start of each rung of the ladder).
     ftol : float, default 1e-12
         SLSQP's tolerance on the objective.
     direction : (float, float), optional
@@ -651,7 +936,7 @@ def optimize_gait(
     nodes, samples : int
         Fixed Chebyshev degree of the integrator and trapezoid times of the metric integrals.
     bound_samples : int, default 64
-        Times at which the bounds are imposed.
+        Times at which the bounds (and the clearance) are imposed.
     rotation_free : bool, default True
         For displacement and efficiency: impose ``theta = 0`` per period. Only then is the
         translation per period a property of the loop (a rotating gait's ``(x, y)`` turns with its
@@ -661,6 +946,11 @@ def optimize_gait(
         First start from the optimum of ``harmonics - 1`` (itself found the same way, from one random
         start at the lowest number of harmonics), its coefficients padded with zeros: a continuation
         that stays on the branch of moderate, simple loops.
+    executor : purcell.sweep.LocalExecutor or purcell.sweep.DaskExecutor, optional
+        Where the starts run (each rung of the ladder, then every start of the last rung at once);
+        default one after another in this process. The results are the same wherever they run.
+    progress : callable, optional
+        Called with a line of text after each start (which rung, how many done, the best so far).
     backend : {"numba", "numpy"}, optional
         As :func:`purcell.net_motions`.
 
@@ -673,49 +963,47 @@ def optimize_gait(
     """
     clock = time.perf_counter()
     swimmer = _as_swimmer(swimmer)
-    check_request(swimmer, objective, harmonics, symmetry, target, bound, energy_bound=energy_bound)
+    check_request(
+        swimmer,
+        objective,
+        harmonics,
+        symmetry,
+        target,
+        bound,
+        energy_bound=energy_bound,
+        design_links=design_links,
+    )
     layout = FourierParameters(swimmer.n_joints, harmonics)
     limit = _check_bound(bound, layout.joints)
+    given = limit is not None
+    if limit is None and clash and not design_links:
+        limit = np.full(layout.joints, _clash_box(swimmer) - CLASH_MARGIN)
     reach_to = 0.9 * limit if limit is not None else np.full(layout.joints, 1.0)
-    if limit is None and clash:
-        box = _clash_box(swimmer) - CLASH_MARGIN
-        limit = np.full(layout.joints, box)
-        reach_to = np.minimum(reach_to, 0.9 * limit)
+    goal = None if target is None else tuple(float(v) for v in _check_target(target))
+    request = _Request(
+        swimmer,
+        objective,
+        harmonics,
+        limit,
+        symmetry,
+        goal,
+        None if energy_bound is None else float(energy_bound),
+        maxiter,
+        ftol,
+        direction,
+        nodes,
+        samples,
+        bound_samples,
+        rotation_free,
+        backend,
+        clearance=clash and (design_links or (given and bool(np.any(limit > _clash_box(swimmer))))),
+        design=design_links,
+    )
     Z = layout.reduced_basis(symmetry)
-    metric = objective in ("efficiency", "target") or energy_bound is not None
-    options = dict(direction=direction, nodes=nodes, samples=samples, backend=backend)
-    problem = _Problem(swimmer, layout, objective, options, Z, metric)
-    constraints: list[dict] = []
-    rows = _bound_rows(layout, limit, bound_samples)
-    if rows is not None:
-        A, c = rows[0] @ Z, rows[1]
-        constraints.append({"type": "ineq", "fun": lambda r: c - A @ r, "jac": lambda r: -A, "linear": True})
-    cancelled = _cancelled(swimmer, symmetry)
-    if objective == "rotation" and symmetry == 3 and _has_symmetry(swimmer, 3):
-        components, goal = (), np.zeros(0)  # a rotation about a fixed point already (see the docstring)
-    elif objective == "rotation":
-        components, goal = (0, 1), np.zeros(2)
-    elif objective == "target":
-        components = tuple(i for i in range(3) if i not in cancelled)
-        goal = _check_target(target)[list(components)]
-    else:
-        components, goal = ((2,), np.zeros(1)) if rotation_free and 2 not in cancelled else ((), np.zeros(0))
-    equalities = []
-    if components:
-        fun, jac = problem.equalities(components, goal)
-        equalities.append((fun, jac))
-        constraints.append({"type": "eq", "fun": fun, "jac": jac})
-    if energy_bound is not None:
-        E = float(energy_bound)
-        constraints.append(
-            {
-                "type": "ineq",
-                "fun": lambda r: E - problem.energy(r).value,
-                "jac": lambda r: -problem.energy(r).gradient,
-            }
-        )
     rng = np.random.default_rng(seed)
+    design0 = length_fractions(swimmer) if design_links else np.zeros(0)
     firsts = [] if initial is None else list(np.atleast_2d(np.asarray(initial, dtype=float)))
+    points = []
     lowest = 2 if symmetry in (2, 3, 5) else 1
     if ladder and harmonics > lowest:
         below = optimize_gait(
@@ -729,6 +1017,7 @@ def optimize_gait(
             target=target,
             clash=clash,
             energy_bound=energy_bound,
+            design_links=design_links,
             maxiter=maxiter,
             ftol=ftol,
             direction=direction,
@@ -737,35 +1026,76 @@ def optimize_gait(
             bound_samples=bound_samples,
             rotation_free=rotation_free,
             ladder=True,
+            executor=executor,
+            progress=progress,
             backend=backend,
         )
-        firsts.insert(0, _padded(below.layout, below.parameters, layout))
+        design = length_fractions(below.swimmer) if design_links else design0
+        padded = _padded(below.layout, below.parameters, layout)
+        points.append(np.concatenate([Z.T @ (padded + _nudge(layout, padded, seed)), design]))
     fix = symmetry is None or symmetry in (4, 5)
-    points = [Z.T @ (layout.phase_fixed(p) if fix else p) for p in firsts] + [
-        Z.T @ _start(layout, rng, reach_to, Z) for _ in range(starts)
-    ]
+    points += [np.concatenate([Z.T @ (layout.phase_fixed(p) if fix else p), design0]) for p in firsts]
+    points += [np.concatenate([Z.T @ _start(layout, rng, reach_to, Z), design0]) for _ in range(starts)]
     if not points:
         raise GaitError("optimize_gait needs at least one start (starts >= 1 or initial)")
-    runs = tuple(
-        _run_start(problem, r0, constraints, equalities, maxiter, ftol, limit, bound_samples) for r0 in points
-    )
+    runs = _run_starts(request, points, executor, progress)
     feasible = [r for r in runs if r.constraint_residual <= FEASIBLE]
     eligible = [r for r in feasible if r.physical] or feasible or list(runs)
     sense = -1.0 if objective == "target" else 1.0
     best = max(eligible, key=lambda r: sense * r.value)
-    return _optimum(
-        swimmer,
-        layout,
-        objective,
-        best,
-        runs,
-        options,
-        time.perf_counter() - clock,
-        symmetry=symmetry,
-        target=target,
-        bound=limit,
-        clash=clash,
-    )
+    return _optimum(request, layout, best, runs, time.perf_counter() - clock)
+
+
+def _run_starts(request: _Request, points: list, executor, progress) -> tuple[StartResult, ...]:
+    """Every start, in this process or through ``executor``, in the order of ``points``."""
+    items = [(request, z0) for z0 in points]
+    results: list[StartResult | None] = [None] * len(items)
+    what = f"{request.objective}, K = {request.harmonics}"
+
+    def report(done: int) -> None:
+        if progress is None:
+            return
+        finished = [r for r in results if r is not None]
+        sense = -1.0 if request.objective == "target" else 1.0
+        best = max(finished, key=lambda r: sense * r.value).value
+        progress(
+            f"{what}: start {done} of {len(items)} done, best {_VALUE_NAMES[request.objective]} {best:.6g}"
+        )
+
+    if executor is None or len(items) <= 1:
+        for i, item in enumerate(items):
+            results[i] = _solve_start(item)
+            report(i + 1)
+    else:
+        for done, (i, result) in enumerate(
+            executor.run(_solve_start, items, len(items), label="optimize"), 1
+        ):
+            results[i] = result
+            report(done)
+    return tuple(r for r in results if r is not None)
+
+
+_VALUE_NAMES = {"displacement": "d/L", "efficiency": "eta", "rotation": "|theta| (rad)", "target": "energy"}
+
+
+def _nudge(layout: FourierParameters, p: np.ndarray, seed: int) -> np.ndarray:
+    """A small seeded step along the new harmonic of a padded start. The padded optimum of ``K - 1``
+    is often a stationary point in the new coefficients (a gait of odd harmonics only,
+    ``phi(t + pi) = -phi(t)``, has no first-order gain from an even one), where SLSQP would stop at once;
+    the step lets it leave a saddle there, and costs nothing at a maximum."""
+    rng = np.random.default_rng([seed, layout.harmonics])
+    _, a, b = layout.split(p)
+    scale = NUDGE * max(float(np.max(np.abs(a), initial=0.0)), float(np.max(np.abs(b), initial=0.0)), 0.1)
+    k = layout.harmonics
+    cos = np.zeros_like(a)
+    sin = np.zeros_like(b)
+    cos[:, k - 1] = scale * rng.standard_normal(layout.joints)
+    sin[:, k - 1] = scale * rng.standard_normal(layout.joints)
+    return layout.join(np.zeros(layout.joints), cos, sin)
+
+
+#: Size of :func:`_nudge`'s step, relative to the padded gait's largest coefficient.
+NUDGE = 0.02
 
 
 def _padded(lower: FourierParameters, p: np.ndarray, layout: FourierParameters) -> np.ndarray:
@@ -798,12 +1128,21 @@ def _standing_message(objective: str, m) -> str:
     )
 
 
-def _optimum(swimmer, layout, objective, best: StartResult, runs, options, wall, **extra) -> GaitOptimum:
+def _optimum(request: _Request, layout: FourierParameters, best: StartResult, runs, wall) -> GaitOptimum:
+    objective = request.objective
+    swimmer = request.swimmer
+    if request.design and best.lengths is not None:
+        f = swimmer.frame_index
+        L = swimmer.total_length
+        shares = [c / L for k, c in enumerate(best.lengths) if k != f]
+        swimmer = designed_swimmer(swimmer, shares, name=f"{swimmer.name}, designed")
+    options = dict(
+        direction=request.direction, nodes=request.nodes, samples=request.samples, backend=request.backend
+    )
     m = measures(swimmer, layout, best.parameters, metric=True, **options)
     path = layout.to_path(best.parameters, name=f"optimal {objective}, K = {layout.harmonics}")
     check = net_motion(swimmer, path)
     L = swimmer.total_length
-    target = extra["target"]
     return GaitOptimum(
         objective,
         layout,
@@ -827,9 +1166,11 @@ def _optimum(swimmer, layout, objective, best: StartResult, runs, options, wall,
         best.history,
         runs,
         wall,
-        symmetry=extra["symmetry"],
-        target=None if target is None else tuple(float(v) for v in target),
+        symmetry=request.symmetry,
+        target=request.target,
         energy=float(m.metric_length.value[0] ** 2),
-        bound=extra["bound"],
+        bound=request.limit,
         clash_free=not best.clash,
+        swimmer=swimmer,
+        designed=request.design,
     )

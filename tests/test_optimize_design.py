@@ -1,0 +1,200 @@
+"""Link design jointly with the gait (``design_links``), the clearance constraint, and starts run through
+an executor: the designed swimmer keeps its total length, the length gradients are those of the
+computed motion, the optimum beats every fixed-length one, and nothing depends on where starts run."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import purcell
+from purcell import EQUAL3, PAPER, SPERM, Swimmer
+from purcell._errors import GaitError
+from purcell.optimize import measures, optimize_gait
+from purcell.optimize._solve import (
+    MIN_FRACTION,
+    _Problem,
+    _Request,
+    designed_swimmer,
+    length_fractions,
+)
+
+
+def test_designed_swimmer_keeps_the_total_length_and_the_frame_link_takes_the_rest():
+    s = designed_swimmer(EQUAL3, [0.4, 0.35])
+    assert s.chain_lengths == pytest.approx((0.4, 0.25, 0.35), abs=1e-15)  # front, middle, back
+    assert s.link_lengths == pytest.approx((0.25, 0.4, 0.35), abs=1e-15)  # the paper's order
+    assert s.total_length == pytest.approx(EQUAL3.total_length, rel=1e-15)
+    assert length_fractions(s) == pytest.approx([0.4, 0.35], abs=1e-15)
+    five = Swimmer.chain([1.0, 2.0, 3.0, 2.0, 1.0], 0.05, frame_link=1)
+    shares = length_fractions(five)
+    assert shares == pytest.approx(np.array([1.0, 3.0, 2.0, 1.0]) / 9, abs=1e-15)
+    assert designed_swimmer(five, shares).chain_lengths == pytest.approx(five.chain_lengths, rel=1e-15)
+    assert designed_swimmer(five, shares).frame_link == 1
+
+
+def _request(swimmer: Swimmer, objective: str, harmonics: int = 2) -> _Request:
+    return _Request(
+        swimmer,
+        objective,
+        harmonics,
+        None,
+        None,
+        None,
+        None,
+        100,
+        1e-12,
+        None,
+        32,
+        256,
+        64,
+        True,
+        None,
+        clearance=False,
+        design=True,
+    )
+
+
+@pytest.mark.parametrize("objective", ["displacement", "efficiency"])
+def test_length_gradients_are_those_of_the_computed_motion(objective):
+    problem = _Problem(_request(EQUAL3, objective))
+    rng = np.random.default_rng(4)
+    layout = problem.layout
+    p = layout.phase_fixed(layout.random(rng, 0.8))
+    z = np.concatenate([problem.Z.T @ p, [0.3, 0.37]])
+    value, gradient = problem.evaluate(z)
+    swimmer = designed_swimmer(EQUAL3, [0.3, 0.37])
+    m = measures(swimmer, layout, problem.Z @ z[: problem.m], directions=problem.Z)
+    exact = m.efficiency if objective == "efficiency" else m.displacement
+    scale = 1.0 if objective == "efficiency" else EQUAL3.total_length
+    assert value == pytest.approx(exact.value[0] / scale, rel=1e-14)
+    assert gradient[: problem.m] == pytest.approx(exact.gradient[0] / scale, rel=1e-12, abs=1e-15)
+    h = 1e-4  # an independent, coarser central difference of the reported objective
+    for k in range(2):
+        e = np.zeros_like(z)
+        e[problem.m + k] = h
+        fd = (_Problem(_request(EQUAL3, objective)).reported(z + e) - problem.reported(z - e)) / (2 * h)
+        assert gradient[problem.m + k] == pytest.approx(fd, rel=1e-6, abs=1e-9)
+
+
+def test_design_at_one_harmonic_beats_the_fixed_lengths_with_long_equal_arms():
+    fixed = optimize_gait(EQUAL3, "displacement", harmonics=1, starts=1)
+    designed = optimize_gait(EQUAL3, "displacement", harmonics=1, starts=1, design_links=True)
+    assert designed.success and designed.designed and not fixed.designed
+    swimmer = designed.swimmer
+    front, middle, back = swimmer.chain_lengths
+    assert swimmer.total_length == pytest.approx(1.0, rel=1e-12)
+    assert designed.displacement > fixed.displacement + 0.005  # 0.1095 against 0.1012
+    assert front == pytest.approx(back, rel=1e-4)  # the optimum keeps the swimmer's symmetry
+    assert 1.4 < front / middle < 1.6  # about 1.48 at K = 1 (1.49 is the published K <= 5 figure)
+    assert designed.clash_free
+    # the designed swimmer and gait, re-simulated by the adaptive integrator
+    check = purcell.net_motion(swimmer, designed.path)
+    assert math.hypot(check.x, check.y) == pytest.approx(designed.displacement, rel=1e-9)
+    assert abs(check.theta) < 1e-9
+
+
+def test_a_bound_wider_than_the_clash_free_box_keeps_the_links_apart():
+    box = purcell.optimize.clash_free_bound(EQUAL3)
+    wide = optimize_gait(EQUAL3, "displacement", harmonics=2, bound=math.radians(175), starts=2, seed=1)
+    assert wide.bound is not None and wide.bound[0] > box
+    assert wide.clash_free and wide.success
+    assert purcell.find_clash(EQUAL3, wide.path) is None
+    boxed = optimize_gait(EQUAL3, "displacement", harmonics=2, starts=2, seed=1)
+    assert wide.displacement >= boxed.displacement - 1e-9
+
+
+@pytest.mark.parametrize(
+    ("swimmer", "options", "words"),
+    [
+        (SPERM, {}, "spheres"),
+        (EQUAL3, {"symmetry": 1}, "symmetry"),
+        (
+            Swimmer.chain([0.3, 0.4, 0.3], 0.01, drag_model="slender"),
+            {"objective": "efficiency"},
+            "uniform drag",
+        ),
+    ],
+)
+def test_design_refuses_what_it_cannot_design(swimmer, options, words):
+    objective = options.pop("objective", "displacement")
+    with pytest.raises(GaitError, match=words):
+        optimize_gait(swimmer, objective, harmonics=2, design_links=True, **options)
+
+
+def test_a_designed_link_keeps_its_least_share():
+    result = optimize_gait(PAPER, "displacement", harmonics=1, starts=1, design_links=True)
+    assert min(result.swimmer.chain_lengths) >= MIN_FRACTION * PAPER.total_length * (1 - 1e-9)
+    assert result.swimmer.total_length == pytest.approx(PAPER.total_length, rel=1e-12)
+
+
+def test_starts_give_the_same_results_in_a_pool():
+    sweep = pytest.importorskip("purcell.sweep")
+    if not hasattr(sweep.LocalExecutor, "run"):
+        pytest.skip("the executors have no run() yet")
+    here = optimize_gait(EQUAL3, "displacement", harmonics=1, starts=2, seed=5)
+    lines: list[str] = []
+    pooled = optimize_gait(
+        EQUAL3,
+        "displacement",
+        harmonics=1,
+        starts=2,
+        seed=5,
+        executor=sweep.LocalExecutor(2),
+        progress=lines.append,
+    )
+    assert [r.value for r in pooled.starts] == [r.value for r in here.starts]
+    assert np.array_equal(pooled.parameters, here.parameters)
+    assert len(lines) == 2 and "start 2 of 2" in lines[-1]
+
+
+DESIGN = [
+    "optimize",
+    "--swimmer",
+    "equal3",
+    "--objective",
+    "displacement",
+    "--harmonics",
+    "1",
+    "--starts",
+    "1",
+]
+
+
+def test_the_command_writes_the_designed_swimmer_beside_the_gait(capsys, tmp_path):
+    from clitools import run_record
+
+    out = tmp_path / "best.toml"
+    record = run_record(capsys, *DESIGN, "--design-links", "--out", out, warned=True)
+    r = record["results"]
+    written = tmp_path / "best.swimmer.toml"
+    assert r["swimmer_out"] == str(written) and written.exists()
+    front, middle, back = r["link_lengths"]
+    assert sum(r["link_lengths"]) == pytest.approx(1.0, rel=1e-12)
+    assert r["link_ratios"] == pytest.approx([front / middle, 1.0, back / middle], rel=1e-12)
+    assert record["swimmer"]["lengths"] == pytest.approx([middle, front, back], rel=1e-15)
+    swimmer = purcell.load_swimmer(written)
+    assert swimmer.chain_lengths == tuple(r["link_lengths"])  # every float exact
+    sim = run_record(capsys, "simulate", "--swimmer", written, "--gait", out, warned=True)["results"]
+    for key in ("x", "y", "theta"):
+        assert sim[key] == pytest.approx(r[key], abs=1e-9)
+
+
+def test_the_command_refuses_design_options_that_do_not_go_together(capsys, tmp_path):
+    from clitools import assert_refused, run
+
+    out = tmp_path / "g.toml"
+    cases = [
+        ([*DESIGN, "--swimmer-out", tmp_path / "s.toml", "--out", out], "--design-links"),
+        ([*DESIGN, "--design-links", "--swimmer-out", out, "--out", out], "same file"),
+        ([*DESIGN, "--design-links", "--swimmer-out", tmp_path / "s.txt", "--out", out], ".toml"),
+        (
+            ["optimize", "--swimmer", "sperm", "--objective", "displacement", "--design-links", "--out", out],
+            "spheres",
+        ),
+    ]
+    for argv, words in cases:
+        assert_refused(*run(capsys, *argv), words)
+    assert not out.exists()
