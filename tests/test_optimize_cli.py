@@ -99,7 +99,6 @@ def test_no_convergence_writes_nothing_unless_asked(capsys, tmp_path):
         (["--bounds", "200"], "--bounds"),
         (["--symmetry", "6"], "--symmetry"),
         (["--symmetry", "0"], "--symmetry"),
-        (["--design-links"], "--design-links"),
         (["--starts", "0"], "--starts 0 needs --harmonics 2"),
     ],
 )
@@ -184,3 +183,20 @@ def test_the_default_bound_is_reported_as_applied(capsys, tmp_path):
     from purcell.optimize import CLASH_MARGIN, clash_free_bound
 
     assert r["bound"] == pytest.approx(clash_free_bound(pc.EQUAL3) - CLASH_MARGIN, rel=1e-12)
+
+
+def test_the_best_timing_is_written_when_asked_and_saves_energy(capsys, tmp_path):
+    uniform, best = tmp_path / "uniform.toml", tmp_path / "best.toml"
+    argv = ["optimize", "--swimmer", "equal3", "--objective", "efficiency", "--harmonics", "2", "--starts", "0"]
+    r_uniform = run_json(capsys, *argv, "--out", uniform)
+    r_best = run_json(capsys, *argv, "--timing", "best", "--out", best)
+    assert r_uniform["timing"] == "uniform" and r_best["timing"] == "best"
+    assert 'kind = "pieces"' in best.read_text() and 'kind = "fourier"' in uniform.read_text()
+    sims = [run_json(capsys, "simulate", "--swimmer", "equal3", "--gait", f) for f in (uniform, best)]
+    for key in ("x", "y", "theta"):  # the same loop
+        assert sims[1][key] == pytest.approx(sims[0][key], abs=1e-12)
+    # the energy of one period: the uniform law's 2 pi Q, the best law's Lambda^2 (to its arcs)
+    e_uniform, e_best = (s["energy_per_period"] for s in sims)
+    ratio = r_best["uniform_efficiency"] / r_best["efficiency"]  # Lambda^2 / (2 pi Q)
+    assert e_best < e_uniform
+    assert e_best / e_uniform == pytest.approx(ratio, rel=3e-4)

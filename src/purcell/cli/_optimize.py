@@ -43,6 +43,8 @@ from ._report import Report
 OBJECTIVES = ("displacement", "efficiency", "rotation", "target")
 MAX_HARMONICS = 64
 MAX_STARTS = 1000
+#: Arcs of a gait written with ``--timing best`` (its energy within about 2e-4 of the bound).
+TIMING_ARCS = 128
 #: Seconds between the progress lines of a long run (the first after ``_budget.PROGRESS_AFTER``).
 _HEARTBEAT = 15.0
 
@@ -139,6 +141,14 @@ def register(commands: argparse._SubParsersAction) -> None:
         help="run the starts on this Dask distributed scheduler (needs purcell[distributed])",
     )
     p.add_argument("--out", required=True, type=file_name, metavar="GAIT.toml", help="the gait file to write")
+    p.add_argument(
+        "--timing",
+        choices=("uniform", "best"),
+        default="uniform",
+        help="the time law written to --out: uniform (a Fourier file at the series' own speed; default) or "
+        f"best (the loop cut into {TIMING_ARCS} arcs timed for the least energy, the timing of the "
+        "efficiency objective)",
+    )
     p.add_argument(
         "--keep-best",
         action="store_true",
@@ -261,7 +271,17 @@ def _optimize(args: argparse.Namespace, out: io.TextIOBase) -> Report:
             stacklevel=1,
         )
     designed = optimum.swimmer if optimum.designed else swimmer
-    files = [(args.out, gait_file(designed, optimum).encode())]
+    written = optimum.path
+    if args.timing == "best":
+        from ..optimize import best_timed, pieces_gait_text
+
+        written = best_timed(designed, optimum.path, arcs=TIMING_ARCS)
+        text = pieces_gait_text(
+            written, _comments(designed, optimum) + [f"the time law of least energy, {TIMING_ARCS} arcs"]
+        )
+    else:
+        text = gait_file(designed, optimum)
+    files = [(args.out, text.encode())]
     swimmer_out = _swimmer_out(args)
     if swimmer_out is not None:
         files.append((swimmer_out, swimmer_file(designed, optimum).encode()))
@@ -273,7 +293,7 @@ def _optimize(args: argparse.Namespace, out: io.TextIOBase) -> Report:
         _results(args, optimum),
         lambda stream: _print_text(args, designed, optimum, stream),
         designed,
-        gait_to_dict(optimum.path),
+        gait_to_dict(written),
         units=_UNITS,
     )
 
@@ -372,11 +392,7 @@ def swimmer_file(swimmer: Swimmer, optimum) -> str:
 def gait_file(swimmer: Swimmer, optimum) -> str:
     """The text of a ``kind = "fourier"`` gait file of ``optimum`` (radians, every float exact)."""
     mean, cos, sin = optimum.layout.split(optimum.parameters)
-    lines = [
-        f"# written by purcell optimize: the {optimum.objective} optimum for {swimmer.name}, "
-        f"K = {optimum.layout.harmonics}",
-        f"# d/L = {optimum.displacement!r}, efficiency = {optimum.efficiency!r} (uniform timing "
-        f"{optimum.uniform_efficiency!r}), x, y, theta = {optimum.x!r}, {optimum.y!r}, {optimum.theta!r}",
+    lines = [f"# {line}" for line in _comments(swimmer, optimum)] + [
         f"name = {json.dumps(optimum.path.name)}",
         'kind = "fourier"',
         'units = "rad"',
@@ -390,6 +406,15 @@ def gait_file(swimmer: Swimmer, optimum) -> str:
             f"sin = [{', '.join(_float(v) for v in sin[j])}]",
         ]
     return "\n".join(lines) + "\n"
+
+
+def _comments(swimmer: Swimmer, optimum) -> list[str]:
+    return [
+        f"written by purcell optimize: the {optimum.objective} optimum for {swimmer.name}, "
+        f"K = {optimum.layout.harmonics}",
+        f"d/L = {optimum.displacement!r}, efficiency = {optimum.efficiency!r} (uniform timing "
+        f"{optimum.uniform_efficiency!r}), x, y, theta = {optimum.x!r}, {optimum.y!r}, {optimum.theta!r}",
+    ]
 
 
 def _float(v: float) -> str:
@@ -424,6 +449,7 @@ def _results(args: argparse.Namespace, optimum) -> dict:
         "seed": args.seed,
         "wall_time": optimum.wall_time,
         "out": args.out,
+        "timing": args.timing,
         "plot": args.plot,
         **_design_results(args, optimum),
     }
@@ -449,6 +475,8 @@ def _print_text(args: argparse.Namespace, swimmer: Swimmer, optimum, out) -> Non
     bound = "none" if used is None else f"|phi_j| <= {math.degrees(used):.6g} deg"
     if args.bounds is None and used is not None:
         bound += " (where the links do not pass through one another)"
+    elif optimum.designed or (used is not None and args.bounds is not None and _beyond_box(swimmer, used)):
+        bound += " (and the links kept apart along the gait)"
     print(
         f"objective {optimum.objective}, K = {optimum.layout.harmonics} harmonics per joint, bounds {bound}",
         file=out,
@@ -481,6 +509,12 @@ def _print_text(args: argparse.Namespace, swimmer: Swimmer, optimum, out) -> Non
         print(f"designed swimmer written to {_swimmer_out(args)}", file=out)
     if args.plot:
         print(f"figure written to {args.plot}", file=out)
+
+
+def _beyond_box(swimmer: Swimmer, bound: float) -> bool:
+    from ..optimize import clash_free_bound
+
+    return bound > clash_free_bound(swimmer)
 
 
 def _starts(optimum) -> str:

@@ -7,7 +7,9 @@
 - :func:`optimize_gait`: SLSQP with those gradients for the objectives of :data:`OBJECTIVES`
   (displacement, efficiency, rotation at ``x = y = 0``, least energy to a target net motion), the
   clash-free joint-angle box, the gait types 1-5 as exact linear conditions, an energy bound, random
-  multistart; returns a :class:`GaitOptimum`. :func:`check_request` refuses bad requests up front.
+  multistart; returns a :class:`GaitOptimum`. :func:`check_request` refuses bad requests up front;
+- :func:`best_timed`: a closed Fourier gait as arcs timed for least energy (the constant-power law of the
+  best-timed efficiency), and :func:`pieces_gait_text`, the ``kind = "pieces"`` gait file of a path.
 """
 
 from ._objectives import (
@@ -34,6 +36,7 @@ from ._solve import (
     clash_free_bound,
     optimize_gait,
 )
+from ._timing import best_timed, pieces_gait_text
 
 __all__ = [
     "DEFAULT_NODES",
@@ -56,4 +59,6 @@ __all__ = [
     "reference_drag",
     "rotation",
     "uniform_efficiency",
+    "best_timed",
+    "pieces_gait_text",
 ]

@@ -4,6 +4,10 @@ Every executor calls the same :func:`compute_chunk` on the same :class:`~purcell
 values (the chunking is the grid's, the backend resolved once in the spec), so the rows are identical
 bit for bit whichever ran them. An executor's :meth:`map` yields the results as chunks finish (in any
 order), keeping a bounded number in flight, and stops its workers when the generator is closed.
+
+:meth:`map` is :meth:`run` (any picklable top-level function over any items, e.g. the optimiser's
+independent starts) on :func:`compute_chunk`: one code path, with the same workers, window, errors and
+shutdown for both.
 """
 
 from __future__ import annotations
@@ -13,9 +17,10 @@ import signal
 import sys
 import uuid
 import warnings
-from collections.abc import Iterator
+from collections.abc import Callable, Generator, Iterable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -23,6 +28,13 @@ from .._errors import AccuracyWarning, DataError, PurcellError
 from ._grid import ChunkTask
 
 __all__ = ["ChunkResult", "compute_chunk", "LocalExecutor", "DaskExecutor"]
+
+T = TypeVar("T")
+R = TypeVar("R")
+
+#: The results that finished together, as ``(index, result)`` pairs in index order.
+_Batch = list[tuple[int, Any]]
+_Batches = Generator[_Batch, None, None]
 
 
 @dataclass(frozen=True, eq=False)
@@ -97,9 +109,69 @@ def _watch_parent(interval: float = 0.5) -> None:
     threading.Thread(target=watch, name="purcell-parent-watch", daemon=True).start()
 
 
+def _counted(items: Iterable[T], count: int | None) -> tuple[Iterable[T], int]:
+    """``items`` and how many there are: ``count``, else ``len(items)``, else the items listed."""
+    if count is None:
+        try:
+            count = len(items)  # type: ignore[arg-type]
+        except TypeError:
+            items = list(items)
+            count = len(items)
+    if isinstance(count, bool) or not isinstance(count, int) or count < 0:
+        raise DataError(f"count must be a whole number, at least 0, got {count!r}")
+    return items, count
+
+
+def _tasks(label: str) -> str:
+    return "tasks" if label == "task" else f"{label} tasks"
+
+
+def _check_label(label: str) -> None:
+    if not isinstance(label, str) or not label or not label.replace("-", "").replace("_", "").isalnum():
+        raise DataError(f"label must be a word (letters, digits, '-', '_'), got {label!r}")
+
+
+def _flatten(batches: _Batches) -> Iterator[tuple[int, Any]]:
+    """Each ``(index, result)`` of ``batches``; closing this closes them (and so stops the workers)."""
+    try:
+        for batch in batches:
+            yield from batch
+    finally:
+        batches.close()
+
+
+def _by_chunk(batches: _Batches) -> Iterator[ChunkResult]:
+    """The chunk results of ``batches``, those that finished together in chunk order."""
+    try:
+        for batch in batches:
+            yield from sorted((result for _, result in batch), key=lambda result: result.chunk)
+    finally:
+        batches.close()
+
+
+def _sweep_worker_died(error: BaseException) -> PurcellError:
+    return PurcellError(
+        f"a worker process of the sweep died ({error}): the rows written so far are kept; run the same "
+        "sweep again to resume (a script that calls run_sweep with a process pool needs "
+        "`if __name__ == '__main__':` around the call)"
+    )
+
+
+def _worker_died(label: str) -> Callable[[BaseException], PurcellError]:
+    def died(error: BaseException) -> PurcellError:
+        why = str(error).strip().rstrip(".") or type(error).__name__
+        return PurcellError(
+            f"a worker process died while running {_tasks(label)} ({why}); a script that starts a "
+            "process pool needs `if __name__ == '__main__':` around the call"
+        )
+
+    return died
+
+
 @dataclass(frozen=True)
 class LocalExecutor:
-    """Chunks on this machine: a process pool of ``workers`` ('spawn' context), or this process alone.
+    """Chunks on this machine: a process pool of ``workers`` ('spawn' context), or this process alone
+    (:meth:`map` a sweep's chunks, :meth:`run` any function's calls).
 
     Parameters
     ----------
@@ -126,12 +198,70 @@ class LocalExecutor:
     def check(self) -> None:
         """Nothing to check before a local sweep."""
 
+    def run(
+        self, fn: Callable[[T], R], items: Iterable[T], count: int | None = None, *, label: str = "task"
+    ) -> Iterator[tuple[int, R]]:
+        """Call ``fn(item)`` for each of ``items`` in the process pool, yielding the results as they
+        finish.
+
+        Parameters
+        ----------
+        fn : callable
+            A function of one item, top-level in a module the workers can import (it is pickled by
+            reference); what it returns must pickle too. In this process (below) it need not pickle.
+        items : iterable
+            The arguments, numbered 0, 1, ... in their order. Drawn lazily: no more are submitted than
+            twice the workers ahead of the results taken.
+        count : int, optional
+            How many ``items`` there are; default ``len(items)`` (an iterator without a length is
+            listed first). The pool has no more workers than that; with one worker, or one item, the
+            calls run in this process, one after the other (numba with its own threads). Pool workers
+            are 'spawn' processes with numba single-threaded and Ctrl-C left to this process.
+        label : str, default "task"
+            A word naming the calls in error messages.
+
+        Yields
+        ------
+        (int, object)
+            ``(index, fn(items[index]))`` for every item, once each, in the order the calls finish (any
+            order; those finishing together by index). Closing the generator early stops the work: the
+            calls not started are dropped, those running finish, and the workers then exit.
+
+        Raises
+        ------
+        Exception
+            Whatever ``fn`` raised (its own exception, re-raised here as itself), ending the run.
+        PurcellError
+            A worker process died (killed, out of memory, or a script that starts the pool without the
+            ``if __name__ == '__main__':`` guard).
+
+        Examples
+        --------
+        >>> import math
+        >>> sorted(LocalExecutor(1).run(math.sqrt, [1.0, 4.0, 9.0]))
+        [(0, 1.0), (1, 2.0), (2, 3.0)]
+        """
+        _check_label(label)
+        items, count = _counted(items, count)
+        return _flatten(self._batches(fn, items, count, _worker_died(label)))
+
     def map(self, tasks: Iterator[ChunkTask], count: int) -> Iterator[ChunkResult]:
-        """:func:`compute_chunk` of each of ``tasks`` (``count`` of them), yielded as they finish."""
+        """:func:`compute_chunk` of each of ``tasks`` (``count`` of them), yielded as they finish
+        (those finishing together in chunk order): :meth:`run` with a sweep's error messages."""
+        return _by_chunk(self._batches(compute_chunk, tasks, count, _sweep_worker_died))
+
+    def _batches(
+        self,
+        fn: Callable[[Any], Any],
+        items: Iterable[Any],
+        count: int,
+        died: Callable[[BaseException], PurcellError],
+    ) -> _Batches:
+        """The results of ``fn`` on ``items``, each list those that finished together."""
         workers = min(self.workers or os.cpu_count() or 1, count)
         if workers <= 1:
-            for task in tasks:
-                yield compute_chunk(task)
+            for index, item in enumerate(items):
+                yield [(index, fn(item))]
             return
         import multiprocessing
         from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
@@ -141,33 +271,30 @@ class LocalExecutor:
             workers, mp_context=multiprocessing.get_context("spawn"), initializer=_init_worker
         )
         pending: set = set()
+        index_of: dict = {}
+
+        def finished() -> _Batch:
+            nonlocal pending
+            done, pending = wait(pending, return_when=FIRST_COMPLETED)
+            # every result first: an error of any of them is raised before the others are given
+            return [(index_of.pop(f), f.result()) for f in sorted(done, key=index_of.__getitem__)]
+
         try:
-            for task in tasks:
-                pending.add(pool.submit(compute_chunk, task))
+            for index, item in enumerate(items):
+                future = pool.submit(fn, item)
+                index_of[future] = index
+                pending.add(future)
                 while len(pending) >= 2 * workers:
-                    done, pending = wait(pending, return_when=FIRST_COMPLETED)
-                    yield from (f.result() for f in sorted(done, key=_order))
+                    yield finished()
             while pending:
-                done, pending = wait(pending, return_when=FIRST_COMPLETED)
-                yield from (f.result() for f in sorted(done, key=_order))
+                yield finished()
         except BrokenProcessPool as e:
-            raise PurcellError(
-                f"a worker process of the sweep died ({e}): the rows written so far are kept; run the same "
-                "sweep again to resume (a script that calls run_sweep with a process pool needs "
-                "`if __name__ == '__main__':` around the call)"
-            ) from None
+            raise died(e) from None
         finally:
-            # Chunks not started are dropped; those running finish (a chunk takes about a second) and the
+            # Calls not started are dropped; those running finish (a chunk takes about a second) and the
             # workers then exit by themselves. A worker is never killed: one killed while it sends its
             # result leaves the pool's reader blocked on half a message, and the process hung at exit.
             pool.shutdown(wait=False, cancel_futures=True)
-
-
-def _order(future) -> int:
-    try:
-        return future.result().chunk
-    except BaseException:
-        return -1
 
 
 #: Loggers that distributed writes to (connection attempts, lost comms, tracebacks): quiet in a sweep,
@@ -220,7 +347,7 @@ WAIT_NOTICE = 10.0
 @dataclass(frozen=True)
 class DaskExecutor:
     """Chunks on an existing Dask distributed cluster (needs ``dask[distributed]``: the extra
-    ``purcell[distributed]``).
+    ``purcell[distributed]``): :meth:`map` a sweep's chunks, :meth:`run` any function's calls.
 
     Parameters
     ----------
@@ -231,7 +358,7 @@ class DaskExecutor:
 
     A worker lost mid-sweep costs only its chunks, which the scheduler runs again elsewhere; the
     scheduler lost is an error (the rows written so far are kept). :meth:`check` connects (the client
-    is kept for :meth:`map`, and closed by it or by :meth:`release`).
+    is kept for :meth:`map` or :meth:`run`, and closed by it or by :meth:`release`).
     """
 
     address: str
@@ -325,23 +452,82 @@ class DaskExecutor:
                 except BaseException:  # noqa: BLE001 - a scheduler gone: nothing left to close
                     pass
 
-    def lost(self, error: BaseException | None = None) -> DataError:
+    def lost(self, error: BaseException | None = None, *, during: str | None = None) -> DataError:
+        """The error for the scheduler lost mid-run (``error`` what said so): a sweep's (its rows kept,
+        to resume), or, with ``during`` (e.g. ``"while running multistart tasks"``), a run's."""
         first = str(error).strip().splitlines()[0] if error is not None and str(error).strip() else ""
         why = f" ({type(error).__name__}{': ' + first if first else ''})" if error is not None else ""
+        if during is not None:
+            return DataError(f"the Dask scheduler at {self.address!r} was lost {during}{why}")
         return DataError(
             f"the Dask scheduler at {self.address!r} was lost mid-sweep{why}: the rows written so far are "
             "kept; run the same sweep again to resume"
         )
 
+    def run(
+        self, fn: Callable[[T], R], items: Iterable[T], count: int | None = None, *, label: str = "task"
+    ) -> Iterator[tuple[int, R]]:
+        """Call ``fn(item)`` for each of ``items`` on the cluster, yielding the results as they finish.
+
+        Parameters
+        ----------
+        fn : callable
+            A function of one item, pickled to the workers (a top-level function of a module the
+            workers can import); what it returns must pickle too.
+        items : iterable
+            The arguments, numbered 0, 1, ... in their order. Drawn lazily: no more are submitted than
+            a bounded window (three per worker thread, at least 4) ahead of the results taken.
+        count : int, optional
+            How many ``items`` there are; default ``len(items)`` (an iterator without a length is
+            listed first). With 0 nothing is submitted and a client :meth:`check` connected is closed.
+        label : str, default "task"
+            A word naming the calls: in the Dask keys, ``f"purcell-{label}-{token}-{index}"`` (``token``
+            one random hex string per run), and in error messages.
+
+        Yields
+        ------
+        (int, object)
+            ``(index, fn(items[index]))`` for every item, once each, in the order the calls finish (any
+            order). A worker lost costs only its calls, which the scheduler runs again elsewhere (up to
+            twice). Closing the generator early cancels the calls not finished and closes the client.
+
+        Raises
+        ------
+        Exception
+            Whatever ``fn`` raised in a worker (its own exception, re-raised here as itself).
+        DataError
+            The scheduler cannot be reached (see :meth:`check`) or was lost mid-run (:meth:`lost`).
+        """
+        _check_label(label)
+        items, count = _counted(items, count)
+        during = f"while running {_tasks(label)}"
+        return _flatten(self._batches(fn, items, count, label, lambda e: self.lost(e, during=during)))
+
     def map(self, tasks: Iterator[ChunkTask], count: int) -> Iterator[ChunkResult]:
-        """:func:`compute_chunk` of each of ``tasks`` on the cluster, yielded as they finish."""
+        """:func:`compute_chunk` of each of ``tasks`` on the cluster, yielded as they finish: :meth:`run`
+        with a sweep's error messages, keyed ``purcell-sweep-{token}-{chunk}``."""
+        return _by_chunk(
+            self._batches(compute_chunk, tasks, count, "sweep", self.lost, ident=lambda task: task.chunk)
+        )
+
+    def _batches(
+        self,
+        fn: Callable[[Any], Any],
+        items: Iterable[Any],
+        count: int,
+        label: str,
+        lost: Callable[[BaseException], DataError],
+        ident: Callable[[Any], object] | None = None,
+    ) -> _Batches:
+        """The results of ``fn`` on ``items``, one at a time (as lists of one); an item's key ends in
+        ``ident(item)``, default its index."""
         if count == 0:
             self.release()
             return
         with _quiet_dask():
-            yield from self._map(tasks)
+            yield from self._submitted(fn, items, label, lost, ident)
 
-    def _map(self, tasks: Iterator[ChunkTask]) -> Iterator[ChunkResult]:
+    def _submitted(self, fn, items, label, lost, ident) -> _Batches:
         import time
 
         import distributed
@@ -368,19 +554,22 @@ class DaskExecutor:
             except PurcellError:
                 raise
             except Exception as e:
-                raise self.lost(e) from None
+                raise lost(e) from None
             window = max(4, 3 * (threads or 1))
-            it = iter(tasks)
+            numbered = enumerate(items)
+            index_of: dict[str, int] = {}
 
             def submit() -> bool:
-                task = next(it, None)
-                if task is None:
+                numbered_item = next(numbered, None)
+                if numbered_item is None:
                     return False
-                key = f"purcell-sweep-{token}-{task.chunk}"
+                index, item = numbered_item
+                key = f"purcell-{label}-{token}-{index if ident is None else ident(item)}"
                 try:
-                    future = client.submit(compute_chunk, task, key=key, pure=False, retries=2)
+                    future = client.submit(fn, item, key=key, pure=False, retries=2)
                 except Exception as e:
-                    raise self.lost(e) from None
+                    raise lost(e) from None
+                index_of[future.key] = index
                 pending.add(future)
                 return True
 
@@ -389,6 +578,7 @@ class DaskExecutor:
                     break
             done = iter(pending)
             while True:
+                future = None
                 try:
                     future = next(done, None)
                     if future is None:
@@ -396,12 +586,14 @@ class DaskExecutor:
                     result = future.result()
                     future.release()
                 except PurcellError:
-                    raise  # the chunk's own error, raised in the worker
+                    raise  # the call's own error, raised in the worker
                 except Exception as e:
+                    if future is not None and future.status == "error":
+                        raise  # the call's own error (the scheduler said so: it is there)
                     if _is_lost(e) or client.status not in ("running", "connecting"):
-                        raise self.lost(e) from None
+                        raise lost(e) from None
                     raise
-                yield result
+                yield [(index_of.pop(future.key), result)]
                 submit()
         finally:
             self._state.pop("client", None)
