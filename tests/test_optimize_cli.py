@@ -187,7 +187,17 @@ def test_the_default_bound_is_reported_as_applied(capsys, tmp_path):
 
 def test_the_best_timing_is_written_when_asked_and_saves_energy(capsys, tmp_path):
     uniform, best = tmp_path / "uniform.toml", tmp_path / "best.toml"
-    argv = ["optimize", "--swimmer", "equal3", "--objective", "efficiency", "--harmonics", "2", "--starts", "0"]
+    argv = [
+        "optimize",
+        "--swimmer",
+        "equal3",
+        "--objective",
+        "efficiency",
+        "--harmonics",
+        "2",
+        "--starts",
+        "0",
+    ]
     r_uniform = run_json(capsys, *argv, "--out", uniform)
     r_best = run_json(capsys, *argv, "--timing", "best", "--out", best)
     assert r_uniform["timing"] == "uniform" and r_best["timing"] == "best"
