@@ -433,10 +433,11 @@ def test_rotation_at_five_harmonics(swimmer):
 
 
 @pytest.mark.slow
-def test_type_3_turns_about_a_fixed_point():
+def test_type_3_turns_on_the_spot_too():
     result = optimize_gait(EQUAL3, "rotation", harmonics=5, starts=1, symmetry=3)
-    print(f"type 3 rotation K=5: theta = {result.theta:.6f} rad")
-    assert result.success and abs(result.theta) > 1.0
+    print(f"type 3 rotation K=5: theta = {result.theta:.6f} rad, x, y = {result.x:.1e}, {result.y:.1e}")
+    assert result.success and abs(result.theta) > 0.01
+    assert max(abs(result.x), abs(result.y)) <= 1e-10
     assert 3 in [s.type for s in purcell.analysis.gait_info(result.path).types]
 
 

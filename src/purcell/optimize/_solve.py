@@ -388,6 +388,9 @@ class _Problem:
 
 #: Step of the central differences along the link-length fractions (``--design-links``).
 DESIGN_STEP = 1e-6
+#: SLSQP's tolerance with designed links at least: their gradients, good to about 1e-10, would keep it
+#: from ever meeting a tighter one (it then ran to the iteration limit, gaining 1e-9).
+DESIGN_FTOL = 1e-10
 #: Smallest share of the total length that a designed link may have.
 MIN_FRACTION = 0.05
 
@@ -756,9 +759,7 @@ def _constraints(problem: _Problem) -> tuple[list[dict], list]:
             }
         )
     cancelled = _cancelled(swimmer, request.symmetry)
-    if request.objective == "rotation" and request.symmetry == 3 and _has_symmetry(swimmer, 3):
-        components, goal = (), np.zeros(0)  # a rotation about a fixed point already (optimize_gait)
-    elif request.objective == "rotation":
+    if request.objective == "rotation":
         components, goal = (0, 1), np.zeros(2)
     elif request.objective == "target":
         components = tuple(i for i in range(3) if i not in cancelled)
@@ -817,7 +818,10 @@ def _run_start(problem: _Problem, z0: np.ndarray, constraints: list, equalities:
         constraints=constraints,
         bounds=bounds,
         callback=record,
-        options={"maxiter": request.maxiter, "ftol": request.ftol},
+        options={
+            "maxiter": request.maxiter,
+            "ftol": max(request.ftol, DESIGN_FTOL) if problem.nd else request.ftol,
+        },
     )
     z = _polish(problem, np.asarray(result.x, dtype=float), equalities, lambda z: _fractions_ok(problem, z))
     layout = problem.layout
@@ -906,9 +910,8 @@ def optimize_gait(
         coefficients, imposed by the parameterisation ``p = Z r``
         (:meth:`FourierParameters.reduced_basis`), so they hold exactly. Types 1-3 start where their
         ``gamma1`` does. On a swimmer with both symmetries a type-3 gait's net motion is a rotation
-        about a fixed point (eq. 23): ``rotation`` then maximises ``|theta|`` without ``x = y = 0``
-        (which would put that point at the start's body origin and leaves only tiny turns, about
-        0.04 rad on ``EQUAL3``); the swimmer turns on the spot about that point.
+        about a fixed point (eq. 23); ``rotation`` still imposes ``x = y = 0``, which puts that point
+        at the body origin of the start and leaves smaller turns than an unconstrained gait's.
     target : (float, float, float), optional
         For ``objective="target"``: ``(x, y, theta)`` per period, swimmer length unit and radians.
     clash : bool, default True
@@ -925,6 +928,8 @@ def optimize_gait(
         gain the shares of the total length of every link but the frame link
         (:func:`length_fractions`; each link keeps at least :data:`MIN_FRACTION`). Needs a swimmer
         without spheres; for ``efficiency``, uniform drag. The optimum's ``swimmer`` has the lengths.
+        The length gradients are central differences of the fixed-degree computation (good to about
+        1e-10), so SLSQP's ``ftol`` is then at least :data:`DESIGN_FTOL`.
     maxiter : int, default 200
         SLSQP iterations per start (and per start of each rung of the ladder).
     ftol : float, default 1e-12
@@ -944,8 +949,9 @@ def optimize_gait(
         rotating loops of no use for swimming.
     ladder : bool, default True
         First start from the optimum of ``harmonics - 1`` (itself found the same way, from one random
-        start at the lowest number of harmonics), its coefficients padded with zeros: a continuation
-        that stays on the branch of moderate, simple loops.
+        start at the lowest number of harmonics), its coefficients padded with zeros, and from that
+        point nudged along the new harmonic (:data:`NUDGE`): a continuation that stays on the branch
+        of moderate, simple loops.
     executor : purcell.sweep.LocalExecutor or purcell.sweep.DaskExecutor, optional
         Where the starts run (each rung of the ladder, then every start of the last rung at once);
         default one after another in this process. The results are the same wherever they run.
@@ -1032,7 +1038,9 @@ def optimize_gait(
         )
         design = length_fractions(below.swimmer) if design_links else design0
         padded = _padded(below.layout, below.parameters, layout)
-        points.append(np.concatenate([Z.T @ (padded + _nudge(layout, padded, seed)), design]))
+        points += [
+            np.concatenate([Z.T @ (padded + step), design]) for step in (0.0, _nudge(layout, padded, seed))
+        ]
     fix = symmetry is None or symmetry in (4, 5)
     points += [np.concatenate([Z.T @ (layout.phase_fixed(p) if fix else p), design0]) for p in firsts]
     points += [np.concatenate([Z.T @ _start(layout, rng, reach_to, Z), design0]) for _ in range(starts)]
@@ -1055,12 +1063,13 @@ def _run_starts(request: _Request, points: list, executor, progress) -> tuple[St
     def report(done: int) -> None:
         if progress is None:
             return
-        finished = [r for r in results if r is not None]
-        sense = -1.0 if request.objective == "target" else 1.0
-        best = max(finished, key=lambda r: sense * r.value).value
-        progress(
-            f"{what}: start {done} of {len(items)} done, best {_VALUE_NAMES[request.objective]} {best:.6g}"
-        )
+        good = [r for r in results if r is not None and r.physical]
+        line = f"{what}: start {done} of {len(items)} done"
+        if good:
+            sense = -1.0 if request.objective == "target" else 1.0
+            best = max(good, key=lambda r: sense * r.value).value
+            line += f", best {_VALUE_NAMES[request.objective]} {best:.6g}"
+        progress(line if good else line + ", none physical yet")
 
     if executor is None or len(items) <= 1:
         for i, item in enumerate(items):
@@ -1079,10 +1088,10 @@ _VALUE_NAMES = {"displacement": "d/L", "efficiency": "eta", "rotation": "|theta|
 
 
 def _nudge(layout: FourierParameters, p: np.ndarray, seed: int) -> np.ndarray:
-    """A small seeded step along the new harmonic of a padded start. The padded optimum of ``K - 1``
-    is often a stationary point in the new coefficients (a gait of odd harmonics only,
-    ``phi(t + pi) = -phi(t)``, has no first-order gain from an even one), where SLSQP would stop at once;
-    the step lets it leave a saddle there, and costs nothing at a maximum."""
+    """A small seeded step along the new harmonic of a padded start: the ladder's second start. The
+    padded optimum of ``K - 1`` is often a stationary point in the new coefficients (a gait of odd
+    harmonics only, ``phi(t + pi) = -phi(t)``, has no first-order gain from an even one), where SLSQP
+    stops at once (so the unstepped start costs little); the step lets it leave a saddle there."""
     rng = np.random.default_rng([seed, layout.harmonics])
     _, a, b = layout.split(p)
     scale = NUDGE * max(float(np.max(np.abs(a), initial=0.0)), float(np.max(np.abs(b), initial=0.0)), 0.1)
