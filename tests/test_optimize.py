@@ -432,11 +432,24 @@ def test_rotation_at_five_harmonics(swimmer):
     assert purcell._geometry.find_clash(swimmer, result.path) is None
 
 
-@pytest.mark.slow
+@pytest.mark.parametrize("swimmer", [EQUAL3, purcell.PAPER], ids=lambda s: s.name)
+def test_a_type_3_gait_turns_about_a_point_of_the_body_axis(swimmer):
+    """Why x = y = 0 is one condition for type 3: (x, y) = (I - R(theta)) (c, 0)."""
+    layout = FourierParameters(2, 3)
+    Z = layout.reduced_basis(3)
+    rng = np.random.default_rng(1)
+    P = np.array([Z @ (Z.T @ layout.random(rng, 0.6)) for _ in range(6)])
+    m = measures(swimmer, layout, P, metric=False)
+    for x, y, theta in zip(m.x.value, m.y.value, m.theta.value):
+        c, s = math.cos(theta), math.sin(theta)
+        centre = np.linalg.solve([[1 - c, s], [-s, 1 - c]], [x, y])
+        assert abs(centre[1]) <= 1e-9 * max(abs(centre[0]), swimmer.l0 * 1e-3)
+
+
 def test_type_3_turns_on_the_spot_too():
     result = optimize_gait(EQUAL3, "rotation", harmonics=5, starts=1, symmetry=3)
     print(f"type 3 rotation K=5: theta = {result.theta:.6f} rad, x, y = {result.x:.1e}, {result.y:.1e}")
-    assert result.success and abs(result.theta) > 0.01
+    assert result.success and abs(result.theta) > 1.0  # 1.109 rad
     assert max(abs(result.x), abs(result.y)) <= 1e-10
     assert 3 in [s.type for s in purcell.analysis.gait_info(result.path).types]
 

@@ -347,6 +347,28 @@ class _Problem:
 
         return fun, jac
 
+    def centred(self):
+        """``x = y = 0`` for a type-3 gait on a swimmer with both symmetries, as the one condition it
+        is: the net motion is a turn about a fixed point (docs/model.md §6, eq. 23) that lies on the
+        body axis, ``(c, 0)`` (tests/test_optimize.py checks it on random type-3 gaits), so
+        ``(x, y) = c (1 - cos theta, -sin theta)``, whose two components have dependent gradients (SLSQP
+        stops on a singular system). The function ``x (1 - cos theta) - y sin theta = 2 c (1 - cos theta)``
+        vanishes exactly where both do (for ``theta != 0``), with a gradient of full rank."""
+
+        def fun(z: np.ndarray) -> np.ndarray:
+            m = self.measures(z)
+            x, y, theta = (float(v.value[0]) for v in (m.x, m.y, m.theta))
+            return np.array([x * (1 - math.cos(theta)) - y * math.sin(theta)])
+
+        def jac(z: np.ndarray) -> np.ndarray:
+            m = self.measures(z)
+            x, y, theta = (float(v.value[0]) for v in (m.x, m.y, m.theta))
+            c, s = math.cos(theta), math.sin(theta)
+            dtheta = x * s - y * c
+            return ((1 - c) * m.x.gradient[0] - s * m.y.gradient[0] + dtheta * m.theta.gradient[0])[None, :]
+
+        return fun, jac
+
     def energy(self, z: np.ndarray) -> ObjectiveValue:
         """``Lambda^2``: the energy of one period of duration 1 with the best timing."""
         lam = self.measures(z).metric_length
@@ -388,6 +410,9 @@ class _Problem:
 
 #: Step of the central differences along the link-length fractions (``--design-links``).
 DESIGN_STEP = 1e-6
+#: SLSQP's exit modes after which a start is run once more from where it stopped: 6, a singular
+#: constraint matrix in the QP (x = y = 0 of a type-3 gait, say), 8, a line search uphill.
+RESTARTED = (6, 8)
 #: SLSQP's tolerance with designed links at least: their gradients, good to about 1e-10, would keep it
 #: from ever meeting a tighter one (it then ran to the iteration limit, gaining 1e-9).
 DESIGN_FTOL = 1e-10
@@ -769,7 +794,11 @@ def _constraints(problem: _Problem) -> tuple[list[dict], list]:
     else:
         components, goal = (), np.zeros(0)
     equalities = []
-    if components:
+    if components == (0, 1) and request.symmetry == 3 and _has_symmetry(swimmer, 3):
+        fun, jac = problem.centred()  # x = y = 0 is one condition there, not two
+        equalities.append((fun, jac))
+        constraints.append({"type": "eq", "fun": fun, "jac": jac})
+    elif components:
         fun, jac = problem.equalities(components, goal)
         equalities.append((fun, jac))
         constraints.append({"type": "eq", "fun": fun, "jac": jac})
@@ -810,19 +839,30 @@ def _run_start(problem: _Problem, z0: np.ndarray, constraints: list, equalities:
     if problem.objective in ("rotation", "target"):  # onto the equalities first: SLSQP from far off them
         z0 = _polish(problem, z0, equalities, inside, steps=30, tol=1e-10)  # tends to shrink the gait to zero
     bounds = [(-COEFFICIENT_LIMIT, COEFFICIENT_LIMIT)] * problem.m + [(MIN_FRACTION, 1.0)] * problem.nd
-    result = minimize(
-        problem.fun,
-        z0,
-        jac=problem.jac,
-        method="SLSQP",
-        constraints=constraints,
-        bounds=bounds,
-        callback=record,
-        options={
-            "maxiter": request.maxiter,
-            "ftol": max(request.ftol, DESIGN_FTOL) if problem.nd else request.ftol,
-        },
-    )
+
+    def slsqp(start: np.ndarray, iterations: int):
+        return minimize(
+            problem.fun,
+            start,
+            jac=problem.jac,
+            method="SLSQP",
+            constraints=constraints,
+            bounds=bounds,
+            callback=record,
+            options={
+                "maxiter": iterations,
+                "ftol": max(request.ftol, DESIGN_FTOL) if problem.nd else request.ftol,
+            },
+        )
+
+    result = slsqp(z0, request.maxiter)
+    iterations = int(result.nit)
+    if not result.success and result.status in RESTARTED and iterations < request.maxiter:
+        # a singular or uphill QP step: its quasi-Newton matrix gone bad; once more from where it stopped
+        again = slsqp(np.asarray(result.x, dtype=float), request.maxiter - iterations)
+        iterations += int(again.nit)
+        if again.success or -again.fun >= -result.fun:
+            result = again
     z = _polish(problem, np.asarray(result.x, dtype=float), equalities, lambda z: _fractions_ok(problem, z))
     layout = problem.layout
     p = problem.gait(z)
@@ -837,7 +877,7 @@ def _run_start(problem: _Problem, z0: np.ndarray, constraints: list, equalities:
         problem.gait(z0),
         p,
         problem.reported(z),
-        int(result.nit),
+        iterations,
         problem.evaluations - before,
         bool(result.success),
         str(result.message),
