@@ -7,7 +7,10 @@
 - :func:`optimize_gait`: SLSQP with those gradients for the objectives of :data:`OBJECTIVES`
   (displacement, efficiency, rotation at ``x = y = 0``, least energy to a target net motion), the
   clash-free joint-angle box, the gait types 1-5 as exact linear conditions, an energy bound, random
-  multistart; returns a :class:`GaitOptimum`. :func:`check_request` refuses bad requests up front;
+  multistart (in this process or through a :mod:`purcell.sweep` executor), the link lengths optionally
+  designed with the gait (``design_links``: :func:`designed_swimmer`, :func:`length_fractions`), links
+  kept apart beyond the clash-free box; returns a :class:`GaitOptimum`. :func:`check_request` refuses
+  bad requests up front;
 - :func:`best_timed`: a closed Fourier gait as arcs timed for least energy (the constant-power law of the
   best-timed efficiency), and :func:`pieces_gait_text`, the ``kind = "pieces"`` gait file of a path.
 """
@@ -29,11 +32,14 @@ from ._objectives import (
 from ._parameters import FourierParameters
 from ._solve import (
     CLASH_MARGIN,
+    MIN_FRACTION,
     OBJECTIVES,
     GaitOptimum,
     StartResult,
     check_request,
     clash_free_bound,
+    designed_swimmer,
+    length_fractions,
     optimize_gait,
 )
 from ._timing import best_timed, pieces_gait_text
@@ -61,4 +67,7 @@ __all__ = [
     "uniform_efficiency",
     "best_timed",
     "pieces_gait_text",
+    "MIN_FRACTION",
+    "designed_swimmer",
+    "length_fractions",
 ]

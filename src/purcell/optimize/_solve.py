@@ -26,8 +26,16 @@ then checked with :func:`purcell.find_clash`. After SLSQP the equalities are pol
 Newton steps to ``1e-13``; for ``rotation`` and ``target`` the start is first brought onto them
 the same way (from far off them SLSQP tends to shrink the gait to nothing).
 
-Each start is a random admissible gait (seeded), scaled inside the bounds; the best physical result
-is returned with the history of every start.
+Beyond the clash-free box (a wider ``bound``, or ``design_links``, whose default is no box) the links
+are kept apart by the clearance constraint: every distance of :func:`purcell.find_clash`'s rule at the
+bound sample times at least the rods' diameter (:mod:`purcell.optimize._clearance`, analytic
+gradients). With ``design_links`` the unknowns are ``z = (r, s)``, ``s`` the shares of the total
+length of the links other than the frame link (:func:`designed_swimmer`).
+
+Each start is a random admissible gait (seeded), scaled inside the bounds, or a rung of the harmonic
+ladder; a start is a picklable task (:func:`_solve_start`), run in this process or by an executor of
+:mod:`purcell.sweep` (``executor.run``). The best physical result is returned with the history of every
+start.
 """
 
 from __future__ import annotations
