@@ -10,6 +10,9 @@ from hypothesis import HealthCheck, settings
 
 matplotlib.use("Agg")
 
+if os.environ.get("PYTEST_XDIST_WORKER"):  # one test process per core already: numba on one thread each
+    os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+
 # In CI the examples are drawn from a fixed seed, so that a submission's run is reproducible; a local run
 # draws new ones each time, to keep exploring (what it finds goes into the tests as explicit cases).
 settings.register_profile(
