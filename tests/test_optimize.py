@@ -227,8 +227,8 @@ def test_bounds_hold_on_a_fine_grid():
     t = np.linspace(0, 2 * math.pi, 4001)
     phi = result.layout.basis(t) @ result.parameters
     assert result.success and result.constraint_residual < 1e-8
-    assert np.max(np.abs(phi)) <= bound + max(result.bound_excess, 1e-9) * 1.01
-    assert result.bound_excess < 5e-3
+    assert np.max(np.abs(phi)) <= bound + 1e-8  # between the sample times too (the exchange rounds)
+    assert result.bound_excess < 1e-8
     assert result.parameters[result.layout.index_sin(0, 1)] == pytest.approx(0, abs=1e-10)
     assert result.displacement < optimize_gait(EQUAL3, "displacement", harmonics=1, starts=1).displacement
 
@@ -463,3 +463,69 @@ def test_target_at_three_harmonics_costs_less_than_at_one():
     for r in (one, three):
         assert r.constraint_residual <= 1e-10
     assert three.energy <= one.energy * (1 + 1e-9)
+
+
+def test_a_loop_wound_round_inside_itself_is_no_gait_run_once():
+    """The winding number, not the turning number, tells a loop run once: this five-harmonic loop (one
+    a multistart once chose, d/L 0.246 on equal3) runs twice round an ellipse and back through a lobe,
+    so its tangent turns once but it covers the ellipse twice. A figure-eight covers nothing twice."""
+    from purcell.optimize._solve import StartResult, _turning, loop_winding
+
+    layout = FourierParameters(2, 5)
+    wound = np.array(
+        [-0.5093, 0.2799, 0.5428, -0.9314, -0.7295, -0.3139, 0.3121, -1.1191, 0.1978, -0.2541, -0.1191]
+        + [-0.2582, 0.0, -0.2297, 0.791, -0.3004, -0.4699, 0.1627, 0.3027, 1.327, 0.0655, -0.4779]
+    )
+    assert _turning(layout, wound) == -1 and loop_winding(layout, wound) == 2
+    zero = np.zeros(5)
+    eight = layout.join([0, 0], [[1, 0, 0, 0, 0], zero], [zero, [0, 1, 0, 0, 0]])
+    circle_twice = layout.join([0, 0], [[0, 1, 0, 0, 0], zero], [zero, [0, 1, 0, 0, 0]])
+    assert (_turning(layout, eight), loop_winding(layout, eight)) == (0, 1)
+    assert loop_winding(layout, circle_twice) == 2
+    assert loop_winding(FourierParameters(4, 1), np.ones(FourierParameters(4, 1).size)) is None
+    result = StartResult(wound, wound, 0.246, 1, 1, True, "", 0.0, 0.0, (), 0.0, False, -1, None, 2)
+    assert not result.physical
+
+
+@pytest.mark.parametrize(
+    ("options", "words"),
+    [
+        ({"harmonics": 10**6}, "harmonics"),
+        ({"starts": 1.5}, "starts"),
+        ({"seed": -1}, "seed"),
+        ({"maxiter": 0}, "maxiter"),
+        ({"ftol": -1.0}, "ftol"),
+        ({"ftol": math.nan}, "ftol"),
+        ({"samples": 0}, "samples"),
+        ({"bound_samples": 1}, "bound_samples"),
+        ({"design_links": "no"}, "design_links"),
+        ({"ladder": 1}, "ladder"),
+        ({"energy_bound": "x"}, "energy_bound"),
+        ({"energy_bound": 1j}, "energy_bound"),
+        ({"initial": "abc"}, "initial"),
+        ({"initial": np.full(6, np.nan)}, "initial"),
+        ({"initial": np.ones(6) * 1j}, "initial"),
+        ({"executor": "local"}, "executor"),
+        ({"progress": 3}, "progress"),
+        ({"objective": "rotation", "direction": (1.0, 0.0)}, "direction"),
+    ],
+)
+def test_options_of_the_wrong_kind_are_refused_before_any_work(options, words):
+    options = dict(options)
+    objective = options.pop("objective", "displacement")
+    with pytest.raises(purcell.GaitError, match=words):
+        optimize_gait(
+            EQUAL3,
+            objective,
+            harmonics=options.pop("harmonics", 1),
+            starts=options.pop("starts", 1),
+            **options,
+        )
+
+
+def test_a_reciprocal_stroke_is_no_rotation_optimum():
+    """A type-3 gait of two harmonics on the symmetric swimmer settles on a stroke along phi1 = phi2
+    that leaves ~1e-7 rad of rounding: that is reported as not turning, not as an optimum."""
+    result = optimize_gait(purcell.PAPER, "rotation", harmonics=2, starts=1, symmetry=3, ladder=False)
+    assert result.success == (abs(result.theta) >= 1e-6)
+    assert result.success or "does not turn" in result.message

@@ -70,7 +70,10 @@ def prepare() -> None:
     notice = threading.Timer(
         COMPILE_NOTICE_AFTER,
         _budget.announce,
-        ("compiling the numba kernel, once for this installation (10-25 s; then cached on disk)",),
+        (
+            "preparing the numba kernel: compiled once for an installation (10-25 s), then loaded from "
+            "its disk cache (slower on a busy machine)",
+        ),
     )
     notice.daemon = True
     notice.start()

@@ -281,6 +281,7 @@ def _optimize(args: argparse.Namespace, out: io.TextIOBase) -> Report:
         )
     else:
         text = gait_file(designed, optimum)
+    _check_outputs(args)  # once more: a file made at one of these names during the run is kept
     files = [(args.out, text.encode())]
     swimmer_out = _swimmer_out(args)
     if swimmer_out is not None:
@@ -318,7 +319,24 @@ def _reason(optimum) -> str:
     message = " ".join(str(optimum.message).split()) or "no message"
     if optimum.constraint_residual > 1e-8:
         return f"{message}; constraint residual {optimum.constraint_residual:.2g} (l0 and rad)"
-    return message if "success" not in message.lower() else f"{message}, but no start is a physical gait"
+    if "success" not in message.lower():
+        return message
+    return f"{message}, but no start is a physical gait: {_unphysical(optimum)}"
+
+
+def _unphysical(optimum) -> str:
+    """What kept the starts from being physical gaits, counted."""
+    starts = optimum.starts
+    counts = [
+        (sum(r.constraint_residual > 1e-8 for r in starts), "off the constraints"),
+        (sum(r.clash for r in starts), "with links passing through one another"),
+        (
+            sum((r.winding or 0) > 1 for r in starts),
+            "covering part of the shape plane twice (a loop run twice)",
+        ),
+    ]
+    said = [f"{n} of {len(starts)} {what}" for n, what in counts if n]
+    return "; ".join(said) or "none of them"
 
 
 def _run(swimmer: Swimmer, objective: str, options: dict, executor=None):
@@ -432,6 +450,7 @@ def _results(args: argparse.Namespace, optimum) -> dict:
         "displacement": optimum.displacement,
         "efficiency": optimum.efficiency,
         "uniform_efficiency": optimum.uniform_efficiency,
+        "energy": optimum.energy,
         "x": optimum.x,
         "y": optimum.y,
         "theta": optimum.theta,
@@ -481,12 +500,20 @@ def _print_text(args: argparse.Namespace, swimmer: Swimmer, optimum, out) -> Non
         f"objective {optimum.objective}, K = {optimum.layout.harmonics} harmonics per joint, bounds {bound}",
         file=out,
     )
+    if optimum.objective == "rotation":
+        print(f"  theta per period        = {optimum.theta:.8g} rad at x = y = 0", file=out)
+    if optimum.objective == "target":
+        print(
+            f"  energy per period       = {optimum.energy:.8g} (Lambda^2: best timing, period 1; viscosity x "
+            f"{swimmer.length_unit or 'length'}^3 / s)",
+            file=out,
+        )
     print(f"  d/L per period          = {optimum.displacement:.6f}", file=out)
     print(f"  efficiency, best timing = {optimum.efficiency:.6f}", file=out)
     print(f"  efficiency, uniform     = {optimum.uniform_efficiency:.6f}", file=out)
     print(
         f"  net motion per period   x = {optimum.x:.8g} {unit}, y = {optimum.y:.8g} {unit}, "
-        f"theta = {optimum.theta:.3g} rad",
+        f"theta = {optimum.theta:.8g} rad",
         file=out,
     )
     state = "converged" if optimum.success else "NOT converged"

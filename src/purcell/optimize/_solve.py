@@ -95,8 +95,10 @@ class StartResult:
     success : bool
     message : str
     constraint_residual : float
-        Largest violation of the imposed constraints: the bounds at their sample times (rad), the
-        nonlinear equalities (length unit, rad), the energy bound.
+        Largest violation of the imposed constraints: the bounds at their sample times and between
+        them (rad; where a gait went beyond a bound between the times, its bound at the times is
+        lowered by the excess and SLSQP goes on, up to :data:`TIGHTEN_ROUNDS` times), the nonlinear
+        equalities (length unit, rad), the energy bound.
     bound_excess : float
         How far the gait goes beyond the bounds between the sample times (on a grid eight times
         finer), rad.
@@ -111,6 +113,11 @@ class StartResult:
         loop run once; a loop run ``k`` times has ``+-k``); ``None`` for other chains.
     lengths : tuple of float or None
         With ``design_links``: the link lengths reached, in chain order (front to back).
+    winding : int or None
+        For two joint angles, the largest ``|winding number|`` of the loop about any point of the
+        shape plane (:func:`loop_winding`): 1 for a loop that covers no part of the plane twice (a
+        simple loop, a figure-eight), ``k`` for a loop run ``k`` times or wound round its own inside
+        (its displacement counts those areas ``k`` times); ``None`` for other chains.
     """
 
     start: np.ndarray
@@ -127,11 +134,13 @@ class StartResult:
     clash: bool
     turning: int | None
     lengths: tuple[float, ...] | None = None
+    winding: int | None = None
 
     @property
     def physical(self) -> bool:
-        """Feasible, without clashing links, and (for two joints) a loop run once."""
-        return self.constraint_residual <= FEASIBLE and not self.clash and self.turning in (None, -1, 0, 1)
+        """Feasible, without clashing links, and (for two joints) a loop that covers no part of the
+        shape plane more than once (``winding`` at most 1)."""
+        return self.constraint_residual <= FEASIBLE and not self.clash and self.winding in (None, 0, 1)
 
 
 @dataclass(frozen=True, eq=False)
@@ -454,25 +463,57 @@ def designed_swimmer(swimmer: Swimmer, fractions: object, *, name: str | None = 
     return dataclasses.replace(swimmer, link_lengths=lengths, **extra)
 
 
-def _bound_rows(layout: FourierParameters, bound: np.ndarray | None, samples: int):
-    """``(A, c)`` with the bounds ``c - A p >= 0``, or ``None``."""
+def _bound_rows(
+    layout: FourierParameters, bound: np.ndarray | None, samples: int = 0, *, times: np.ndarray | None = None
+):
+    """``(A, c)`` with the bounds ``c - A p >= 0`` at ``samples`` equally spaced times (or at ``times``),
+    or ``None``."""
     if bound is None:
         return None
-    t = 2 * math.pi * np.arange(samples) / samples
+    t = 2 * math.pi * np.arange(samples) / samples if times is None else np.asarray(times, dtype=float)
     basis = layout.basis(t).reshape(-1, layout.size)  # rows (t, j)
-    limit = np.tile(bound, samples)
+    limit = np.tile(bound, t.size)
     return np.concatenate([basis, -basis]), np.concatenate([limit, limit])
 
 
+#: Rounds that lower a joint's bound at the sample times by the gait's excess over it between them.
+TIGHTEN_ROUNDS = 8
+#: Excess over a bound (rad) that a result may keep.
+BOUND_TOLERANCE = 1e-9
+#: How far below the excess a lowered bound goes (rad): more than SLSQP's own feasibility (about 1e-8),
+#: so that one round suffices.
+BOUND_MARGIN = 1e-7
+
+
+def _fine_times(layout: FourierParameters, samples: int) -> np.ndarray:
+    """The check grid of the bounds: eight times the samples, and 32 a period of the top harmonic."""
+    n = max(8 * samples, 32 * layout.harmonics)
+    return 2 * math.pi * np.arange(n) / n
+
+
+def _joint_excess(layout: FourierParameters, p: np.ndarray, bound: np.ndarray, samples: int) -> np.ndarray:
+    """``max_t |phi_j(t)| - bound_j`` for each joint: on the check grid, its peaks then located to a
+    hundredth of a grid step."""
+    t = _fine_times(layout, samples)
+    excess = np.abs(layout.basis(t) @ p) - bound  # (T, J)
+    step = t[1] - t[0]
+    out = np.empty(layout.joints)
+    for j in range(layout.joints):
+        e = excess[:, j]
+        peak = (e >= np.roll(e, 1)) & (e >= np.roll(e, -1))
+        around = (t[peak][:, None] + step * np.linspace(-1.0, 1.0, 201)).ravel()
+        out[j] = max(float(e.max()), float(np.max(np.abs(layout.basis(around)[:, j, :] @ p) - bound[j])))
+    return out
+
+
 def _bound_excess(layout: FourierParameters, p: np.ndarray, bound: np.ndarray | None, samples: int):
-    """The bounds' largest violation at their ``samples`` times and on a grid eight times finer."""
+    """The bounds' largest violation at their ``samples`` times, and between them (on the finer check
+    grid of :func:`_fine_times`, its peaks located closely: :func:`_joint_excess`)."""
     if bound is None:
         return 0.0, 0.0
-    excess = []
-    for n in (samples, 8 * samples):
-        t = 2 * math.pi * np.arange(n) / n
-        excess.append(float(np.max(np.abs(layout.basis(t) @ p) - bound, initial=0.0)))
-    return excess[0], excess[1]
+    t = 2 * math.pi * np.arange(samples) / samples
+    at_samples = float(np.max(np.abs(layout.basis(t) @ p) - bound, initial=0.0))
+    return at_samples, max(0.0, float(np.max(_joint_excess(layout, p, bound, samples))))
 
 
 def _turning(layout: FourierParameters, p: np.ndarray, samples: int = 4096) -> int | None:
@@ -483,6 +524,56 @@ def _turning(layout: FourierParameters, p: np.ndarray, samples: int = 4096) -> i
     rate = layout.rate_basis(t) @ p
     angle = np.unwrap(np.arctan2(rate[:, 1], rate[:, 0]))
     return int(round((angle[-1] - angle[0]) / (2 * math.pi)))
+
+
+def loop_winding(
+    layout: FourierParameters, p: np.ndarray, *, samples: int = 2048, grid: int = 161
+) -> int | None:
+    """The largest ``|winding number|`` of a two-joint loop about the points of the shape plane.
+
+    The loop ``phi(t)`` of the vector ``p`` is sampled at ``samples`` times (a polygon); the winding
+    number about each point of a ``grid x grid`` lattice over its bounding box is counted by signed
+    crossings of a ray to the right (each lattice row at once: the crossings sorted, their signs
+    summed from the right). By Stokes' theorem the net motion to second order is the integral of the
+    curvature times that number over the plane, so a loop with a region of winding 2 (run twice, or
+    wound round inside itself) counts that region twice: no gait of a swimmer whose stroke is one
+    loop. ``None`` for other chains (no plane to wind in).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> layout = FourierParameters(2, 2)
+    >>> once = layout.join([0, 0], [[1, 0], [0, 0]], [[0, 0], [1, 0]])  # a circle
+    >>> twice = layout.join([0, 0], [[0, 1], [0, 0]], [[0, 0], [0, 1]])  # the circle run twice
+    >>> loop_winding(layout, once), loop_winding(layout, twice)
+    (1, 2)
+    """
+    if layout.joints != 2:
+        return None
+    t = 2 * math.pi * np.arange(samples) / samples
+    a = layout.basis(t) @ np.asarray(p, dtype=float)
+    b = np.roll(a, -1, axis=0)
+    lo, hi = a.min(axis=0), a.max(axis=0)
+    span = hi - lo
+    if not np.all(span > 0):
+        return 0
+    cells = (np.arange(grid) + 0.5) / grid
+    xs, ys = lo[0] + span[0] * cells, lo[1] + span[1] * cells
+    largest = 0
+    for y in ys:
+        up = (a[:, 1] <= y) & (b[:, 1] > y)
+        down = (b[:, 1] <= y) & (a[:, 1] > y)
+        crossing = up | down
+        if not np.any(crossing):
+            continue
+        xa, ya, xb, yb = a[crossing, 0], a[crossing, 1], b[crossing, 0], b[crossing, 1]
+        where = xa + (y - ya) * (xb - xa) / (yb - ya)
+        sign = np.where(up[crossing], 1, -1)
+        order = np.argsort(where)
+        suffix = np.concatenate([np.cumsum(sign[order][::-1])[::-1], [0]])
+        winding = suffix[np.searchsorted(where[order], xs, side="right")]
+        largest = max(largest, int(np.max(np.abs(winding))))
+    return largest
 
 
 def _start(
@@ -645,7 +736,11 @@ def check_request(
             )
     elif target is not None:
         raise GaitError(f"target is only for the target objective, not {objective!r}")
-    if energy_bound is not None and not (math.isfinite(float(energy_bound)) and float(energy_bound) > 0):
+    if energy_bound is not None and (
+        isinstance(energy_bound, bool)
+        or not isinstance(energy_bound, (int, float, np.floating, np.integer))
+        or not (math.isfinite(float(energy_bound)) and float(energy_bound) > 0)
+    ):
         raise GaitError(f"energy_bound must be a positive energy per period, got {energy_bound!r}")
     if design_links:
         _check_design(swimmer, objective, symmetry)
@@ -674,6 +769,66 @@ def check_request(
                 raise GaitError(f"{why} cancels {_NAMES[c]}: it cannot reach {_NAMES[c]} = {goal[c]:g}")
         if symmetry == 3 and _has_symmetry(swimmer, 3) and goal[2] == 0 and np.any(goal[:2] != 0):
             raise GaitError(f"{why} is a rotation about a fixed point: with theta = 0 it does not move")
+
+
+#: Most harmonics per joint the optimiser takes (the command's limit too).
+MAX_OPTIMIZE_HARMONICS = 64
+
+
+def _whole(name: str, value: object, low: int, high: int | None = None) -> None:
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, (int, np.integer))
+        or value < low
+        or (high is not None and value > high)
+    ):
+        where = f">= {low}" if high is None else f"from {low} to {high}"
+        raise GaitError(f"{name} must be a whole number {where}, got {value!r}")
+
+
+def _check_options(objective: str, *, flags: dict, direction, executor, progress, **numbers) -> None:
+    """Refuse, before any work, options of the wrong kind (one line each, naming the option)."""
+    _whole("harmonics", numbers["harmonics"], 1, MAX_OPTIMIZE_HARMONICS)
+    _whole("starts", numbers["starts"], 0)
+    _whole("seed", numbers["seed"], 0)
+    _whole("maxiter", numbers["maxiter"], 1)
+    _whole("nodes", numbers["nodes"], 4, 512)
+    _whole("samples", numbers["samples"], 16)
+    _whole("bound_samples", numbers["bound_samples"], 2 * numbers["harmonics"] + 2)
+    ftol = numbers["ftol"]
+    if isinstance(ftol, bool) or not isinstance(ftol, (int, float)) or not (math.isfinite(ftol) and ftol > 0):
+        raise GaitError(f"ftol must be a positive tolerance, got {ftol!r}")
+    for name, flag in flags.items():
+        if not isinstance(flag, (bool, np.bool_)):
+            raise GaitError(f"{name} must be True or False, got {flag!r}")
+    if direction is not None and objective not in ("displacement", "efficiency"):
+        raise GaitError(f"direction is for the displacement and efficiency objectives, not {objective!r}")
+    if executor is not None and not callable(getattr(executor, "run", None)):
+        raise GaitError(
+            f"executor must be a purcell.sweep.LocalExecutor or DaskExecutor (with a run method), got "
+            f"{executor!r}"
+        )
+    if progress is not None and not callable(progress):
+        raise GaitError(f"progress must be a function of one line of text, got {progress!r}")
+
+
+def _check_initial(initial: object, layout: FourierParameters) -> np.ndarray:
+    try:
+        starts = np.atleast_2d(np.asarray(initial))
+    except (TypeError, ValueError):
+        starts = np.zeros((0, 0))
+    if (
+        starts.ndim != 2
+        or starts.shape[1] != layout.size
+        or not np.issubdtype(starts.dtype, np.number)
+        or np.iscomplexobj(starts)
+        or not np.all(np.isfinite(starts))
+    ):
+        raise GaitError(
+            f"initial must be finite real parameter vectors of shape (m, {layout.size}) (FourierParameters"
+            f"({layout.joints}, {layout.harmonics})), got {str(initial)[:60]}"
+        )
+    return starts.astype(float)
 
 
 def _check_design(swimmer: Swimmer, objective: str, symmetry: int | None) -> None:
@@ -768,11 +923,8 @@ def _constraints(problem: _Problem) -> tuple[list[dict], list]:
     """SLSQP's constraints of a problem (every one with its Jacobian in ``z``) and its equalities."""
     request, swimmer = problem.request, problem.swimmer
     constraints: list[dict] = []
-    rows = _bound_rows(problem.layout, request.limit, request.bound_samples)
-    if rows is not None:
-        A = np.concatenate([rows[0] @ problem.Z, np.zeros((rows[0].shape[0], problem.nd))], axis=1)
-        c = rows[1]
-        constraints.append({"type": "ineq", "fun": lambda z: c - A @ z, "jac": lambda z: -A, "linear": True})
+    if request.limit is not None:
+        constraints.append(_bound_constraint(problem, request.limit))
     if problem.nd:  # the frame link keeps its share too: 1 - sum(s) >= MIN_FRACTION
         a = np.concatenate([np.zeros(problem.m), -np.ones(problem.nd)])
         constraints.append(
@@ -822,6 +974,14 @@ def _constraints(problem: _Problem) -> tuple[list[dict], list]:
     return constraints, equalities
 
 
+def _bound_constraint(problem: _Problem, limit: np.ndarray) -> dict:
+    """SLSQP's linear constraint ``|phi_j(t_i)| <= limit_j`` at the request's sample times."""
+    rows = _bound_rows(problem.layout, limit, problem.request.bound_samples)
+    A = np.concatenate([rows[0] @ problem.Z, np.zeros((rows[0].shape[0], problem.nd))], axis=1)
+    c = rows[1]
+    return {"type": "ineq", "fun": lambda z: c - A @ z, "jac": lambda z: -A, "linear": True, "bound": True}
+
+
 def _solve_start(item: tuple[_Request, np.ndarray]) -> StartResult:
     """One SLSQP run of ``item = (request, z0)``: a top-level function, so that an executor's worker
     process can run it (:meth:`purcell.sweep.LocalExecutor.run`)."""
@@ -848,13 +1008,14 @@ def _run_start(problem: _Problem, z0: np.ndarray, constraints: list, equalities:
         z0 = _polish(problem, z0, equalities, inside, steps=30, tol=1e-10)  # tends to shrink the gait to zero
     bounds = [(-COEFFICIENT_LIMIT, COEFFICIENT_LIMIT)] * problem.m + [(MIN_FRACTION, 1.0)] * problem.nd
 
-    def slsqp(start: np.ndarray, iterations: int):
+    def slsqp(start: np.ndarray, iterations: int, replace: tuple | None = None):
+        used = constraints if replace is None else [replace[1] if c is replace[0] else c for c in constraints]
         return minimize(
             problem.fun,
             start,
             jac=problem.jac,
             method="SLSQP",
-            constraints=constraints,
+            constraints=used,
             bounds=bounds,
             callback=record,
             options={
@@ -871,6 +1032,23 @@ def _run_start(problem: _Problem, z0: np.ndarray, constraints: list, equalities:
         iterations += int(again.nit)
         if again.success or -again.fun >= -result.fun:
             result = again
+    # The bounds are imposed at the sample times: where the gait goes beyond a bound between them, that
+    # joint's bound at the samples is lowered by the excess and SLSQP goes on from where it stopped, until
+    # the gait keeps its bounds at every time (to BOUND_TOLERANCE; the excess found on a fine grid).
+    bound_rows = next((c for c in constraints if c.get("bound")), None)
+    lowered = None if request.limit is None else request.limit.copy()
+    for _ in range(TIGHTEN_ROUNDS):
+        if bound_rows is None or iterations >= request.maxiter:
+            break
+        p_now = problem.gait(np.asarray(result.x, dtype=float))
+        over = _joint_excess(problem.layout, p_now, request.limit, request.bound_samples)
+        if np.all(over <= BOUND_TOLERANCE):
+            break
+        lowered = lowered - np.where(over > BOUND_TOLERANCE, over + BOUND_MARGIN, 0.0)
+        tighter = _bound_constraint(problem, lowered)
+        again = slsqp(np.asarray(result.x, dtype=float), request.maxiter - iterations, (bound_rows, tighter))
+        iterations += int(again.nit)
+        result = again
     z = _polish(problem, np.asarray(result.x, dtype=float), equalities, lambda z: _fractions_ok(problem, z))
     layout = problem.layout
     p = problem.gait(z)
@@ -889,13 +1067,14 @@ def _run_start(problem: _Problem, z0: np.ndarray, constraints: list, equalities:
         problem.evaluations - before,
         bool(result.success),
         str(result.message),
-        max(residual, excess[0]),
+        max(residual, excess[0], excess[1]),
         excess[1],
         tuple(history),
         time.perf_counter() - clock,
         find_clash(swimmer, layout.to_path(p)) is not None,
         _turning(layout, p),
         swimmer.chain_lengths if problem.nd else None,
+        loop_winding(layout, p),
     )
 
 
@@ -926,7 +1105,7 @@ def optimize_gait(
     initial: object | None = None,
     nodes: int = DEFAULT_NODES,
     samples: int = DEFAULT_SAMPLES,
-    bound_samples: int = 64,
+    bound_samples: int | None = None,
     rotation_free: bool = True,
     ladder: bool = True,
     executor: object | None = None,
@@ -988,8 +1167,9 @@ def optimize_gait(
         Starting vectors of your own (their phase is fixed and they are projected onto the symmetry).
     nodes, samples : int
         Fixed Chebyshev degree of the integrator and trapezoid times of the metric integrals.
-    bound_samples : int, default 64
-        Times at which the bounds (and the clearance) are imposed.
+    bound_samples : int, optional
+        Times at which the bounds (and the clearance) are imposed; default ``max(64, 4 K)``, at least
+        ``2 K + 2``. Between them the bounds are kept by lowering them at these times where needed.
     rotation_free : bool, default True
         For displacement and efficiency: impose ``theta = 0`` per period. Only then is the
         translation per period a property of the loop (a rotating gait's ``(x, y)`` turns with its
@@ -1011,7 +1191,8 @@ def optimize_gait(
     Returns
     -------
     GaitOptimum
-        The best start that is :attr:`StartResult.physical` (feasible, no clash, a loop run once); else
+        The best start that is :attr:`StartResult.physical` (feasible, no clash, a loop that covers no
+        part of the shape plane twice); else
         the best feasible one; else the best (``success`` is then false). After every start the
         nonlinear equalities are polished by least-norm Newton steps to ``1e-13``.
     """
@@ -1026,6 +1207,23 @@ def optimize_gait(
         bound,
         energy_bound=energy_bound,
         design_links=design_links,
+    )
+    if bound_samples is None:
+        bound_samples = max(64, 4 * harmonics) if isinstance(harmonics, (int, np.integer)) else 64
+    _check_options(
+        objective,
+        harmonics=harmonics,
+        starts=starts,
+        seed=seed,
+        maxiter=maxiter,
+        ftol=ftol,
+        nodes=nodes,
+        samples=samples,
+        bound_samples=bound_samples,
+        flags=dict(clash=clash, design_links=design_links, rotation_free=rotation_free, ladder=ladder),
+        direction=direction,
+        executor=executor,
+        progress=progress,
     )
     layout = FourierParameters(swimmer.n_joints, harmonics)
     limit = _check_bound(bound, layout.joints)
@@ -1056,7 +1254,7 @@ def optimize_gait(
     Z = layout.reduced_basis(symmetry)
     rng = np.random.default_rng(seed)
     design0 = length_fractions(swimmer) if design_links else np.zeros(0)
-    firsts = [] if initial is None else list(np.atleast_2d(np.asarray(initial, dtype=float)))
+    firsts = [] if initial is None else list(_check_initial(initial, layout))
     points = []
     lowest = 2 if symmetry in (2, 3, 5) else 1
     if ladder and harmonics > lowest:
@@ -1162,14 +1360,17 @@ def _padded(lower: FourierParameters, p: np.ndarray, layout: FourierParameters) 
     return layout.join(mean, np.pad(a, pad), np.pad(b, pad))
 
 
-#: Below this ``|theta|`` (rad) or ``d / L`` per period an optimum of rotation or displacement is a gait
-#: that does not move: the optimiser stopped where it started (a stationary point), not at an answer.
+#: Below this ``d / L`` per period an optimum of displacement or efficiency is a gait that does not
+#: move: the optimiser stopped where it started (a stationary point), not at an answer.
 STANDING = 1e-9
+#: Below this ``|theta|`` (rad) per period a rotation optimum does not turn (a reciprocal stroke of a
+#: type-3 gait leaves ``1e-7`` of rounding and truncation).
+STANDING_TURN = 1e-6
 
 
 def _standing(objective: str, m) -> bool:
     if objective == "rotation":
-        return abs(float(m.theta.value[0])) < STANDING
+        return abs(float(m.theta.value[0])) < STANDING_TURN
     if objective in ("displacement", "efficiency"):
         return abs(float(m.displacement.value[0])) < STANDING
     return False
@@ -1197,7 +1398,8 @@ def _optimum(request: _Request, layout: FourierParameters, best: StartResult, ru
         direction=request.direction, nodes=request.nodes, samples=request.samples, backend=request.backend
     )
     m = measures(swimmer, layout, best.parameters, metric=True, **options)
-    path = layout.to_path(best.parameters, name=f"optimal {objective}, K = {layout.harmonics}")
+    kind = "" if request.symmetry is None else f", gait type {request.symmetry}"
+    path = layout.to_path(best.parameters, name=f"optimal {objective}, K = {layout.harmonics}{kind}")
     check = net_motion(swimmer, path)
     L = swimmer.total_length
     return GaitOptimum(

@@ -87,7 +87,9 @@ def _series_arcs(path: ShapePath) -> tuple[FourierArc, ...]:
     return pieces
 
 
-def best_timed(swimmer: Swimmer, path: ShapePath, *, arcs: int = 64, samples_per_arc: int = 16) -> ShapePath:
+def best_timed(
+    swimmer: Swimmer | str, path: ShapePath, *, arcs: int = 128, samples_per_arc: int = 16
+) -> ShapePath:
     """The closed Fourier gait ``path`` with the time law of least energy per period, as ``arcs`` arcs.
 
     The loop is cut into ``arcs`` Fourier arcs of equal parameter span, each run at uniform speed for a
@@ -99,13 +101,14 @@ def best_timed(swimmer: Swimmer, path: ShapePath, *, arcs: int = 64, samples_per
 
     Parameters
     ----------
-    swimmer : Swimmer
-        Whose dissipation metric :func:`purcell.dissipation_metric` times the gait.
+    swimmer : Swimmer or str
+        A swimmer or a preset name, whose dissipation metric (:func:`purcell.dissipation_metric`) times
+        the gait.
     path : ShapePath
         A closed gait of one Fourier series at uniform parameter speed (:func:`purcell.fourier`,
         :meth:`FourierParameters.to_path`, a ``kind = "fourier"`` gait file), in the swimmer's joint
         angles.
-    arcs : int, default 64
+    arcs : int, default 128
         Arcs of the result, from 1 to :data:`purcell._budget.MAX_PIECES`. The energy's relative excess
         over ``Lambda^2 / T`` is about ``C / arcs^2``, ``C`` from 0.2 to 4 on the two- and three-harmonic
         gaits tried (``5e-5`` to ``1e-3`` at 64 arcs): each doubling divides it by four.
@@ -138,6 +141,9 @@ def best_timed(swimmer: Swimmer, path: ShapePath, *, arcs: int = 64, samples_per
     >>> bool(abs(net_motion(EQUAL3, timed).x - net_motion(EQUAL3, gait).x) < 1e-12)
     True
     """
+    from .._batch import _as_swimmer
+
+    swimmer = _as_swimmer(swimmer)
     arcs = _whole(arcs, "arcs", 1, _budget.MAX_PIECES)
     samples = _whole(samples_per_arc, "samples_per_arc", 1, MAX_SAMPLES_PER_ARC)
     pieces = _series_arcs(path)
