@@ -4,7 +4,7 @@ Run from the repository root, with purcell installed::
 
     python -m benchmarks                 # everything (a few minutes)
     python -m benchmarks --quick         # fewer repeats and smaller cases: a smoke test
-    python -m benchmarks --only a,b      # some sections: a b c d e compile cli
+    python -m benchmarks --only a,b      # some sections: a b c d e compile cli track optimize
     python -m benchmarks --markdown      # also print the summary as a markdown table (for the README)
     python benchmarks/run.py --json out.json
 
@@ -27,6 +27,10 @@ printed beside them):
 - ``track``  reading two markers of a synthetic Motive take (10^5 and 10^6 frames, 4 markers) with
   ``purcell.tracking.read_columns``, against a straightforward ``csv.reader`` loop over the rows; and
   the whole ``purcell.tracking.track`` of the 10^5-frame take.
+- ``optimize``  one start of ``purcell.optimize.optimize_gait`` at K = 5 on ``equal3`` (displacement and
+  efficiency, 3 seeds; 1 with ``--quick``) and the default call once, against SLSQP with finite
+  differences of a solve_ivp net motion from the same start (capped at 120 s; 30 s with ``--quick``);
+  see ``benchmarks/bench_optimize.py``.
 
 The machine these run on may be shared and noisy: read the ratios, not the absolute figures. The
 straightforward method uses purcell's own local connection, so the ratio measures the integrator.
@@ -56,7 +60,7 @@ from scipy.integrate import solve_ivp
 
 import purcell
 
-SECTIONS = ("a", "b", "c", "d", "e", "compile", "cli", "track")
+SECTIONS = ("a", "b", "c", "d", "e", "compile", "cli", "track", "optimize")
 DEFAULT_JSON = Path(__file__).resolve().parent / "results.json"
 SWIMMER = purcell.PAPER
 L0 = SWIMMER.l0
@@ -703,6 +707,14 @@ def section_track(rep: Report, quick: bool) -> None:
                 rep.results["track"]["track_s"] = whole
 
 
+def section_optimize(rep: Report, quick: bool) -> None:
+    try:
+        from benchmarks.bench_optimize import section_optimize as run
+    except ImportError:  # python benchmarks/run.py: this folder is on the path, not its parent
+        from bench_optimize import section_optimize as run
+    run(rep, quick)
+
+
 RUN = {
     "a": section_a,
     "b": section_b,
@@ -712,6 +724,7 @@ RUN = {
     "compile": section_compile,
     "cli": section_cli,
     "track": section_track,
+    "optimize": section_optimize,
 }
 
 
@@ -761,7 +774,7 @@ def markdown(info: dict, rep: Report, quick: bool) -> str:
     ]
     lines += [f"| {label} | {value} |" for label, value in rep.summary]
     if rep.targets:
-        lines += ["", "| target (issue 7) | measured | |", "|---|---|---|"]
+        lines += ["", "| target | measured | |", "|---|---|---|"]
         lines += [
             f"| {t['goal']} | {t['measured']} | {'PASS' if t['pass'] else 'FAIL'} |" for t in rep.targets
         ]
