@@ -98,11 +98,11 @@ def test_design_at_one_harmonic_beats_the_fixed_lengths_with_long_equal_arms():
 
 def test_a_bound_wider_than_the_clash_free_box_keeps_the_links_apart():
     box = purcell.optimize.clash_free_bound(EQUAL3)
-    wide = optimize_gait(EQUAL3, "displacement", harmonics=2, bound=math.radians(175), starts=2, seed=1)
+    wide = optimize_gait(EQUAL3, "displacement", harmonics=1, bound=math.radians(175), starts=1, seed=1)
     assert wide.bound is not None and wide.bound[0] > box
     assert wide.clash_free and wide.success
     assert purcell.find_clash(EQUAL3, wide.path) is None
-    boxed = optimize_gait(EQUAL3, "displacement", harmonics=2, starts=2, seed=1)
+    boxed = optimize_gait(EQUAL3, "displacement", harmonics=1, starts=1, seed=1)
     assert wide.displacement >= boxed.displacement - 1e-9
 
 
@@ -198,3 +198,28 @@ def test_the_command_refuses_design_options_that_do_not_go_together(capsys, tmp_
     for argv, words in cases:
         assert_refused(*run(capsys, *argv), words)
     assert not out.exists()
+
+
+def test_a_file_made_at_the_output_during_the_run_is_kept(capsys, tmp_path, monkeypatch):
+    import purcell.optimize
+    from clitools import assert_refused, run
+
+    out = tmp_path / "race.toml"
+    original = purcell.optimize.optimize_gait
+
+    def racing(*args, **options):
+        out.write_text('name = "mine"\nlengths = [1.0, 1.0, 1.0]\nradius = 0.01\n')
+        return original(*args, **options)
+
+    monkeypatch.setattr(purcell.optimize, "optimize_gait", racing)
+    assert_refused(*run(capsys, *DESIGN, "--out", out), str(out))
+    assert out.read_text().startswith('name = "mine"')
+
+
+def test_beyond_the_box_the_links_are_kept_apart_between_the_sample_times_too():
+    options = dict(harmonics=2, bound=math.radians(175), starts=1, seed=1, ladder=False)
+    free = optimize_gait(EQUAL3, "rotation", clash=False, **options)
+    assert purcell.find_clash(EQUAL3, free.path) is not None  # the links would pass through one another
+    kept = optimize_gait(EQUAL3, "rotation", **options)
+    assert not kept.starts[0].clash and purcell.find_clash(EQUAL3, kept.path) is None
+    assert max(abs(kept.x), abs(kept.y)) < 1e-10

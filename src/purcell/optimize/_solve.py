@@ -414,6 +414,12 @@ class _Problem:
 
         return self._cached("clearance", z, compute)
 
+    def fine_clearance(self, z: np.ndarray) -> float:
+        """The least clearance along the gait on the bounds' check grid (:func:`_fine_times`)."""
+        swimmer = self.swimmer_at(z)
+        phi = self.layout.basis(_fine_times(self.layout, self.request.bound_samples)) @ self.gait(z)
+        return float(np.min(clearance(swimmer, phi)))
+
     def _sample_basis(self) -> np.ndarray:
         n = self.request.bound_samples
         return self.layout.basis(2 * math.pi * np.arange(n) / n)
@@ -941,6 +947,7 @@ def _constraints(problem: _Problem) -> tuple[list[dict], list]:
                 "type": "ineq",
                 "fun": lambda z: problem.clearance(z)[0],
                 "jac": lambda z: problem.clearance(z)[1],
+                "clearance": True,
             }
         )
     cancelled = _cancelled(swimmer, request.symmetry)
@@ -1008,14 +1015,13 @@ def _run_start(problem: _Problem, z0: np.ndarray, constraints: list, equalities:
         z0 = _polish(problem, z0, equalities, inside, steps=30, tol=1e-10)  # tends to shrink the gait to zero
     bounds = [(-COEFFICIENT_LIMIT, COEFFICIENT_LIMIT)] * problem.m + [(MIN_FRACTION, 1.0)] * problem.nd
 
-    def slsqp(start: np.ndarray, iterations: int, replace: tuple | None = None):
-        used = constraints if replace is None else [replace[1] if c is replace[0] else c for c in constraints]
+    def slsqp(start: np.ndarray, iterations: int, used: list | None = None):
         return minimize(
             problem.fun,
             start,
             jac=problem.jac,
             method="SLSQP",
-            constraints=used,
+            constraints=constraints if used is None else used,
             bounds=bounds,
             callback=record,
             options={
@@ -1035,18 +1041,34 @@ def _run_start(problem: _Problem, z0: np.ndarray, constraints: list, equalities:
     # The bounds are imposed at the sample times: where the gait goes beyond a bound between them, that
     # joint's bound at the samples is lowered by the excess and SLSQP goes on from where it stopped, until
     # the gait keeps its bounds at every time (to BOUND_TOLERANCE; the excess found on a fine grid).
+    # The clearance likewise: where the links come too close between the sample times, the distance
+    # asked for at the times is raised by the deficit.
     bound_rows = next((c for c in constraints if c.get("bound")), None)
+    apart = next((c for c in constraints if c.get("clearance")), None)
     lowered = None if request.limit is None else request.limit.copy()
+    margin = 0.0
     for _ in range(TIGHTEN_ROUNDS):
-        if bound_rows is None or iterations >= request.maxiter:
+        if (bound_rows is None and apart is None) or iterations >= request.maxiter:
             break
-        p_now = problem.gait(np.asarray(result.x, dtype=float))
-        over = _joint_excess(problem.layout, p_now, request.limit, request.bound_samples)
-        if np.all(over <= BOUND_TOLERANCE):
+        z_now = np.asarray(result.x, dtype=float)
+        over = np.zeros(0)
+        if bound_rows is not None:
+            over = _joint_excess(problem.layout, problem.gait(z_now), request.limit, request.bound_samples)
+        deficit = -problem.fine_clearance(z_now) if apart is not None else -np.inf
+        if np.all(over <= BOUND_TOLERANCE) and deficit <= 0.0:
             break
-        lowered = lowered - np.where(over > BOUND_TOLERANCE, over + BOUND_MARGIN, 0.0)
-        tighter = _bound_constraint(problem, lowered)
-        again = slsqp(np.asarray(result.x, dtype=float), request.maxiter - iterations, (bound_rows, tighter))
+        used = list(constraints)
+        if bound_rows is not None and np.any(over > BOUND_TOLERANCE):
+            lowered = lowered - np.where(over > BOUND_TOLERANCE, over + BOUND_MARGIN, 0.0)
+            used[used.index(bound_rows)] = _bound_constraint(problem, lowered)
+        if apart is not None and deficit > 0.0:
+            margin += deficit + BOUND_MARGIN * problem.swimmer.radius
+            used[used.index(apart)] = {
+                "type": "ineq",
+                "fun": lambda z, m=margin: problem.clearance(z)[0] - m,
+                "jac": lambda z: problem.clearance(z)[1],
+            }
+        again = slsqp(z_now, request.maxiter - iterations, used)
         iterations += int(again.nit)
         result = again
     z = _polish(problem, np.asarray(result.x, dtype=float), equalities, lambda z: _fractions_ok(problem, z))
