@@ -1214,7 +1214,7 @@ def optimize_gait(
     -------
     GaitOptimum
         The best start that is :attr:`StartResult.physical` (feasible, no clash, a loop that covers no
-        part of the shape plane twice); else
+        part of the shape plane twice) and converged; else the best physical one; else
         the best feasible one; else the best (``success`` is then false). After every start the
         nonlinear equalities are polished by least-norm Newton steps to ``1e-13``.
     """
@@ -1316,7 +1316,8 @@ def optimize_gait(
         raise GaitError("optimize_gait needs at least one start (starts >= 1 or initial)")
     runs = _run_starts(request, points, executor, progress)
     feasible = [r for r in runs if r.constraint_residual <= FEASIBLE]
-    eligible = [r for r in feasible if r.physical] or feasible or list(runs)
+    physical = [r for r in feasible if r.physical]
+    eligible = [r for r in physical if r.success] or physical or feasible or list(runs)
     sense = -1.0 if objective == "target" else 1.0
     best = max(eligible, key=lambda r: sense * r.value)
     return _optimum(request, layout, best, runs, time.perf_counter() - clock)
