@@ -50,14 +50,10 @@ BOUND_SAMPLES = 64
 COEFFICIENT_LIMIT = 2 * math.pi
 
 
-def timed(fn, repeat):
-    """Median wall time of ``repeat`` calls of ``fn``, and the last result (as benchmarks/run.py)."""
-    samples, out = [], None
-    for _ in range(repeat):
-        t = time.perf_counter()
-        out = fn()
-        samples.append(time.perf_counter() - t)
-    return statistics.median(samples), out
+try:  # the suite's own timer: python -m benchmarks, or python benchmarks/run.py (this folder on the path)
+    from benchmarks.run import timed
+except ImportError:
+    from run import timed
 
 
 def ms(seconds):
