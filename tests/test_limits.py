@@ -102,7 +102,9 @@ def test_a_large_polygon_is_sampled_and_checked_as_arrays():
     start = time.perf_counter()
     phi, dphi = sample_pieces(gait.pieces, purcell._chebyshev.nodes(16))
     assert find_clash(PAPER, gait) is None
-    assert time.perf_counter() - start < 10  # was ~150 s for the clash check alone
+    # a guard against the old blow-up (~150 s for the clash check alone), not a speed target: it takes
+    # 2-3 s, and the margin is for a loaded machine running the tests in parallel
+    assert time.perf_counter() - start < 60
     want = _direct(gait.pieces[::10_000], purcell._chebyshev.nodes(16))
     assert np.array_equal(phi[::10_000], want[0]) and np.array_equal(dphi[::10_000], want[1])
     index = np.arange(0, 100_000, 7)
@@ -135,7 +137,7 @@ def test_a_flat_fourier_gait_splits_no_panel_on_rounding_noise():
     gait = fourier([0, 0], [terms, 0 * terms], [0 * terms, terms])  # the tester's gait file
     start = time.perf_counter()
     arc = _ArcLength.of(gait)
-    assert time.perf_counter() - start < 10
+    assert time.perf_counter() - start < 60  # the old blow-up took minutes (a guard, not a speed target)
     assert len(arc.s0) == len(gait.pieces)
 
 

@@ -9,6 +9,7 @@ minutes (or stops refining and says so, where a coarser answer is still an hones
 from __future__ import annotations
 
 import math
+import threading
 import time
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
@@ -198,10 +199,22 @@ def steps_reported() -> Iterator[None]:
 def progress(message: str) -> None:
     """Say what a long computation is doing, ``purcell: ...`` on the progress stream (if any)."""
     if _progress and time.monotonic() - _progress[1] >= PROGRESS_AFTER:
-        print(f"purcell: {message} ...", file=_progress[0], flush=True)
+        _say(message)
 
 
 def announce(message: str) -> None:
     """Say at once what is taking long (``purcell: ...`` on the progress stream, if a command set one)."""
     if _progress:
-        print(f"purcell: {message} ...", file=_progress[0], flush=True)
+        _say(message)
+
+
+_saying = threading.Lock()
+
+
+def _say(message: str) -> None:
+    """One whole line, written at once: threads that report (a heartbeat beside the work) never
+    interleave their lines."""
+    stream = _progress[0]
+    with _saying:
+        stream.write(f"purcell: {message} ...\n")
+        stream.flush()
