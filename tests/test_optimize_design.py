@@ -223,3 +223,16 @@ def test_beyond_the_box_the_links_are_kept_apart_between_the_sample_times_too():
     kept = optimize_gait(EQUAL3, "rotation", **options)
     assert not kept.starts[0].clash and purcell.find_clash(EQUAL3, kept.path) is None
     assert max(abs(kept.x), abs(kept.y)) < 1e-10
+
+
+def test_a_chain_is_designed_too_and_keeps_its_mirror_symmetry():
+    four = Swimmer.chain([0.25] * 4, 0.01, name="four")
+    fixed = optimize_gait(four, "displacement", harmonics=1, starts=1)
+    designed = optimize_gait(four, "displacement", harmonics=1, starts=1, design_links=True)
+    lengths = designed.swimmer.chain_lengths
+    assert designed.success and designed.swimmer.frame_link == four.frame_link
+    assert sum(lengths) == pytest.approx(1.0, rel=1e-12)
+    assert designed.displacement > fixed.displacement + 0.01  # 0.1596 against 0.1443
+    assert lengths == pytest.approx(lengths[::-1], rel=1e-4)  # longer end links, front and back alike
+    check = purcell.net_motion(designed.swimmer, designed.path)
+    assert math.hypot(check.x, check.y) == pytest.approx(designed.displacement, rel=1e-9)
