@@ -482,7 +482,11 @@ def test_a_loop_wound_round_inside_itself_is_no_gait_run_once():
     circle_twice = layout.join([0, 0], [[0, 1, 0, 0, 0], zero], [zero, [0, 1, 0, 0, 0]])
     assert (_turning(layout, eight), loop_winding(layout, eight)) == (0, 1)
     assert loop_winding(layout, circle_twice) == 2
-    assert loop_winding(FourierParameters(4, 1), np.ones(FourierParameters(4, 1).size)) is None
+    chain = FourierParameters(4, 2)
+    wave = np.concatenate([np.zeros(4), [np.cos(k) if h == 0 else 0 for k in range(4) for h in (0, 1)]])
+    wave = np.concatenate([wave, [np.sin(k) if h == 0 else 0 for k in range(4) for h in (0, 1)]])
+    doubled = chain.join(np.zeros(4), chain.split(wave)[1][:, ::-1], chain.split(wave)[2][:, ::-1])
+    assert loop_winding(chain, wave) == 1 and loop_winding(chain, doubled) == 2  # a chain's wave, twice
     result = StartResult(wound, wound, 0.246, 1, 1, True, "", 0.0, 0.0, (), 0.0, False, -1, None, 2)
     assert not result.physical
 

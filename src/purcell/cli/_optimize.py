@@ -345,7 +345,7 @@ def _run(swimmer: Swimmer, objective: str, options: dict, executor=None):
 
     done = threading.Event()
     clock = time.monotonic()
-    what = f"optimising {objective}, K = {options['harmonics']}, {options['starts']} random starts"
+    what = f"optimising {objective} up to K = {options['harmonics']}, then {options['starts']} random starts"
     last = [clock]
 
     def progress(line: str) -> None:

@@ -114,10 +114,10 @@ class StartResult:
     lengths : tuple of float or None
         With ``design_links``: the link lengths reached, in chain order (front to back).
     winding : int or None
-        For two joint angles, the largest ``|winding number|`` of the loop about any point of the
-        shape plane (:func:`loop_winding`): 1 for a loop that covers no part of the plane twice (a
-        simple loop, a figure-eight), ``k`` for a loop run ``k`` times or wound round its own inside
-        (its displacement counts those areas ``k`` times); ``None`` for other chains.
+        The largest ``|winding number|`` of the loop about any point of the shape plane, or for a
+        chain of the plane of any two neighbouring joints (:func:`loop_winding`): 1 for a loop that
+        covers no part of the plane twice (a simple loop, a figure-eight), ``k`` for a loop run ``k``
+        times or wound round its own inside (its displacement counts those areas ``k`` times).
     """
 
     start: np.ndarray
@@ -532,18 +532,18 @@ def _turning(layout: FourierParameters, p: np.ndarray, samples: int = 4096) -> i
     return int(round((angle[-1] - angle[0]) / (2 * math.pi)))
 
 
-def loop_winding(
-    layout: FourierParameters, p: np.ndarray, *, samples: int = 2048, grid: int = 161
-) -> int | None:
-    """The largest ``|winding number|`` of a two-joint loop about the points of the shape plane.
+def loop_winding(layout: FourierParameters, p: np.ndarray, *, samples: int = 2048, grid: int = 161) -> int:
+    """The largest ``|winding number|`` of a loop about the points of its shape plane: for two joint
+    angles that plane, for a chain the plane of each pair of neighbouring joints (the loop projected).
 
     The loop ``phi(t)`` of the vector ``p`` is sampled at ``samples`` times (a polygon); the winding
     number about each point of a ``grid x grid`` lattice over its bounding box is counted by signed
     crossings of a ray to the right (each lattice row at once: the crossings sorted, their signs
     summed from the right). By Stokes' theorem the net motion to second order is the integral of the
-    curvature times that number over the plane, so a loop with a region of winding 2 (run twice, or
-    wound round inside itself) counts that region twice: no gait of a swimmer whose stroke is one
-    loop. ``None`` for other chains (no plane to wind in).
+    curvature times that number over the plane (for a chain, over the planes of its joint pairs), so a
+    loop with a region of winding 2 (run twice, or wound round inside itself) counts that region twice:
+    no gait of a swimmer whose stroke is one loop. A loop run twice projects to one run twice in every
+    plane; a serpenoid wave to ellipses, winding 1.
 
     Examples
     --------
@@ -554,10 +554,13 @@ def loop_winding(
     >>> loop_winding(layout, once), loop_winding(layout, twice)
     (1, 2)
     """
-    if layout.joints != 2:
-        return None
     t = 2 * math.pi * np.arange(samples) / samples
-    a = layout.basis(t) @ np.asarray(p, dtype=float)
+    phi = layout.basis(t) @ np.asarray(p, dtype=float)  # (T, J)
+    return max(_plane_winding(phi[:, [j, j + 1]], grid) for j in range(layout.joints - 1))
+
+
+def _plane_winding(a: np.ndarray, grid: int) -> int:
+    """The largest ``|winding number|`` of the closed polygon ``a (T, 2)`` about a lattice of points."""
     b = np.roll(a, -1, axis=0)
     lo, hi = a.min(axis=0), a.max(axis=0)
     span = hi - lo
