@@ -145,8 +145,10 @@ def test_starts_give_the_same_results_in_a_pool():
         executor=sweep.LocalExecutor(2),
         progress=lines.append,
     )
-    assert [r.value for r in pooled.starts] == [r.value for r in here.starts]
-    assert np.array_equal(pooled.parameters, here.parameters)
+    # the same to rounding: a worker's linear algebra may round differently, which moves the
+    # coefficients along the flat mean-angle direction by ~1e-8
+    assert [r.value for r in pooled.starts] == pytest.approx([r.value for r in here.starts], rel=1e-12)
+    assert pooled.parameters == pytest.approx(here.parameters, abs=1e-6)
     assert len(lines) == 2 and "start 2 of 2" in lines[-1]
 
 

@@ -1207,7 +1207,9 @@ def optimize_gait(
         of moderate, simple loops.
     executor : purcell.sweep.LocalExecutor or purcell.sweep.DaskExecutor, optional
         Where the starts run (each rung of the ladder, then every start of the last rung at once);
-        default one after another in this process. The results are the same wherever they run.
+        default one after another in this process. The results agree wherever they run, to rounding
+        (a worker's linear algebra may round differently: values to 1e-12, and coefficients along
+        directions the objective barely changes in, such as the mean angles, to about 1e-8).
     progress : callable, optional
         Called with a line of text after each start (which rung, how many done, the best so far).
     backend : {"numba", "numpy"}, optional
