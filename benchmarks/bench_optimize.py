@@ -40,6 +40,7 @@ from scipy.optimize import LinearConstraint, minimize
 
 import purcell
 from purcell.optimize import CLASH_MARGIN, FourierParameters, clash_free_bound, optimize_gait
+from purcell.optimize._solve import _bound_excess, loop_winding
 
 SWIMMER = purcell.EQUAL3
 HARMONICS = 5
@@ -145,20 +146,6 @@ class Straightforward:
         return result, time.perf_counter() - clock, history, bool(stopped)
 
 
-def _turning(layout: FourierParameters, p: np.ndarray, samples: int = 4096) -> int:
-    """Winding number of the shape rate (a simple loop run once: +-1)."""
-    t = 2 * math.pi * np.arange(samples + 1) / samples
-    rate = layout.rate_basis(t) @ p
-    angle = np.unwrap(np.arctan2(rate[:, 1], rate[:, 0]))
-    return int(round((angle[-1] - angle[0]) / (2 * math.pi)))
-
-
-def _excess(layout: FourierParameters, p: np.ndarray, bound: float) -> float:
-    """How far ``|phi_j|`` exceeds the bound on a grid eight times finer than the constraints' (rad)."""
-    t = 2 * math.pi * np.arange(8 * BOUND_SAMPLES) / (8 * BOUND_SAMPLES)
-    return float(np.max(np.abs(layout.basis(t) @ p) - bound, initial=0.0))
-
-
 def _check(layout: FourierParameters, p: np.ndarray, bound: float) -> dict:
     """Re-simulation of ``p`` by ``purcell.net_motion`` (adaptive), and its feasibility."""
     path = layout.to_path(p)
@@ -168,9 +155,9 @@ def _check(layout: FourierParameters, p: np.ndarray, bound: float) -> dict:
         "d_over_L": float(math.hypot(m.x, m.y) / SWIMMER.total_length),
         "theta": float(m.theta),
         "eta": float(eta),
-        "bound_excess": _excess(layout, p, bound),
+        "bound_excess": _bound_excess(layout, p, np.full(layout.joints, bound), BOUND_SAMPLES)[1],
         "clash": purcell.find_clash(SWIMMER, path) is not None,
-        "turning": _turning(layout, p),
+        "winding": loop_winding(layout, p),
     }
 
 
@@ -235,7 +222,7 @@ def section_optimize(rep, quick: bool) -> None:
                     "success": bool(opt.success),
                     "physical": bool(s.physical),
                     "clash": bool(s.clash),
-                    "turning": s.turning,
+                    "winding": s.winding,
                     "message": opt.message,
                     "history": list(s.history),
                     "start": s.start,
@@ -278,7 +265,7 @@ def section_optimize(rep, quick: bool) -> None:
                 f"{'converged' if r['success'] else 'NOT converged'}",
                 _fmt(objective, r["value"]),
                 f"d/L {r['d_over_L']:.6f}, eta {r['eta']:.6f}; physical {r['physical']} (clash "
-                f"{r['clash']}, turning {r['turning']}); net_motion d/L {r['resimulated_d_over_L']:.6f}",
+                f"{r['clash']}, winding {r['winding']}); net_motion d/L {r['resimulated_d_over_L']:.6f}",
             )
         rep.row(
             "  per objective+gradient evaluation (in run / direct)",
@@ -372,7 +359,7 @@ def section_optimize(rep, quick: bool) -> None:
                 f"  net_motion re-simulation of {who}'s optimum",
                 f"d/L {c['d_over_L']:.6f}",
                 f"theta {c['theta']:+.1e}, eta {c['eta']:.6f}, bound excess {c['bound_excess']:.1e} rad, "
-                f"clash {c['clash']}, turning {c['turning']}",
+                f"clash {c['clash']}, winding {c['winding']}",
             )
 
     rep.results["optimize"].update(out)

@@ -66,6 +66,9 @@ MIN_INTERVAL = 1e-9
 #: Most harmonics of a Fourier gait: it is cut into 4 arcs per harmonic, each summing every harmonic,
 #: so its work grows as the square of the harmonics (2000 take ~20 s to integrate, 5000 ~1 min).
 MAX_HARMONICS = 2000
+#: Most harmonics per joint that the gait optimiser takes (its unknowns grow as joints x harmonics, and
+#: each evaluation differentiates along all of them).
+MAX_OPTIMIZE_HARMONICS = 64
 #: Most harmonic terms over the pieces of a gait (a Fourier arc of K harmonics counts K) whose gait
 #: types are searched (``gait-info``, ``perturbation``): the arc-length map evaluates each arc's series
 #: on adaptive panels, ~1 min at the limit, 1000 harmonics (4000 arcs).

@@ -54,6 +54,20 @@ def finite_array(name: str, value: object, shape_tail: tuple[int, ...], error: t
     return array
 
 
+def whole(name: str, value: object, error: type[Exception], low: int, high: int | None = None) -> int:
+    """``value`` as an int from ``low`` to ``high`` (no upper limit if ``None``), refusing booleans and
+    floats, or ``error`` naming ``name`` and the range."""
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, (int, np.integer))
+        or value < low
+        or (high is not None and value > high)
+    ):
+        where = f">= {low:,}" if high is None else f"from {low:,} to {high:,}"
+        raise error(f"{name} must be a whole number {where}, got {value!r}")
+    return int(value)
+
+
 def choice(name: str, value: object, options: Sequence[str], error: type[Exception]) -> str:
     """``value`` if it is one of ``options``, else ``error`` listing them."""
     if value not in options:

@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import _budget
+from .._budget import MAX_OPTIMIZE_HARMONICS as MAX_HARMONICS
 from .._errors import DataError, PurcellWarning
 from .._output import check_writable, write_files
 from .._records import gait_to_dict, swimmer_to_dict
@@ -41,7 +42,6 @@ from ._report import Report
 
 #: The objectives the command offers (the core may not have all: refused then, by name).
 OBJECTIVES = ("displacement", "efficiency", "rotation", "target")
-MAX_HARMONICS = 64
 MAX_STARTS = 1000
 #: Arcs of a gait written with ``--timing best`` (its energy within about 2e-4 of the bound).
 TIMING_ARCS = 128

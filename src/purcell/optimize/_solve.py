@@ -50,11 +50,13 @@ import numpy as np
 from scipy.optimize import minimize
 
 from .._batch import _as_swimmer
+from .._budget import MAX_OPTIMIZE_HARMONICS
 from .._errors import GaitError
 from .._geometry import clashing, find_clash
 from .._motion import net_motion
 from .._paths import ShapePath
 from .._swimmer import Swimmer
+from .._validate import whole
 from ._clearance import clearance, clearance_gradient, clearance_length_gradient
 from ._objectives import DEFAULT_NODES, DEFAULT_SAMPLES, ObjectiveValue, measures
 from ._parameters import FourierParameters
@@ -469,14 +471,11 @@ def designed_swimmer(swimmer: Swimmer, fractions: object, *, name: str | None = 
     return dataclasses.replace(swimmer, link_lengths=lengths, **extra)
 
 
-def _bound_rows(
-    layout: FourierParameters, bound: np.ndarray | None, samples: int = 0, *, times: np.ndarray | None = None
-):
-    """``(A, c)`` with the bounds ``c - A p >= 0`` at ``samples`` equally spaced times (or at ``times``),
-    or ``None``."""
+def _bound_rows(layout: FourierParameters, bound: np.ndarray | None, samples: int):
+    """``(A, c)`` with the bounds ``c - A p >= 0`` at ``samples`` equally spaced times, or ``None``."""
     if bound is None:
         return None
-    t = 2 * math.pi * np.arange(samples) / samples if times is None else np.asarray(times, dtype=float)
+    t = 2 * math.pi * np.arange(samples) / samples
     basis = layout.basis(t).reshape(-1, layout.size)  # rows (t, j)
     limit = np.tile(bound, t.size)
     return np.concatenate([basis, -basis]), np.concatenate([limit, limit])
@@ -731,8 +730,7 @@ def check_request(
             f"the swimmer {swimmer.name!r} has one joint angle: every closed gait of one joint is a "
             "reciprocal stroke with no net motion (the scallop theorem), so there is nothing to optimise"
         )
-    if isinstance(harmonics, bool) or not isinstance(harmonics, (int, np.integer)) or harmonics < 1:
-        raise GaitError(f"harmonics must be a whole number >= 1, got {harmonics!r}")
+    whole("harmonics", harmonics, GaitError, 1, MAX_OPTIMIZE_HARMONICS)
     _check_bound(bound, swimmer.n_joints)
     if objective == "target":
         if target is None:
@@ -780,30 +778,14 @@ def check_request(
             raise GaitError(f"{why} is a rotation about a fixed point: with theta = 0 it does not move")
 
 
-#: Most harmonics per joint the optimiser takes (the command's limit too).
-MAX_OPTIMIZE_HARMONICS = 64
-
-
-def _whole(name: str, value: object, low: int, high: int | None = None) -> None:
-    if (
-        isinstance(value, bool)
-        or not isinstance(value, (int, np.integer))
-        or value < low
-        or (high is not None and value > high)
-    ):
-        where = f">= {low}" if high is None else f"from {low} to {high}"
-        raise GaitError(f"{name} must be a whole number {where}, got {value!r}")
-
-
 def _check_options(objective: str, *, flags: dict, direction, executor, progress, **numbers) -> None:
     """Refuse, before any work, options of the wrong kind (one line each, naming the option)."""
-    _whole("harmonics", numbers["harmonics"], 1, MAX_OPTIMIZE_HARMONICS)
-    _whole("starts", numbers["starts"], 0)
-    _whole("seed", numbers["seed"], 0)
-    _whole("maxiter", numbers["maxiter"], 1)
-    _whole("nodes", numbers["nodes"], 4, 512)
-    _whole("samples", numbers["samples"], 16)
-    _whole("bound_samples", numbers["bound_samples"], 2 * numbers["harmonics"] + 2)
+    whole("starts", numbers["starts"], GaitError, 0)
+    whole("seed", numbers["seed"], GaitError, 0)
+    whole("maxiter", numbers["maxiter"], GaitError, 1)
+    whole("nodes", numbers["nodes"], GaitError, 4, 512)
+    whole("samples", numbers["samples"], GaitError, 16)
+    whole("bound_samples", numbers["bound_samples"], GaitError, 2 * numbers["harmonics"] + 2)
     ftol = numbers["ftol"]
     if isinstance(ftol, bool) or not isinstance(ftol, (int, float)) or not (math.isfinite(ftol) and ftol > 0):
         raise GaitError(f"ftol must be a positive tolerance, got {ftol!r}")

@@ -36,6 +36,7 @@ from .._paths import ShapePath
 from .._pieces import Edge, FourierArc
 from .._sampling import sample_pieces
 from .._swimmer import Swimmer
+from .._validate import whole
 
 __all__ = ["MAX_SAMPLES_PER_ARC", "MAX_METRIC_SHAPES", "best_timed", "pieces_gait_text"]
 
@@ -44,12 +45,6 @@ MAX_SAMPLES_PER_ARC = 1024
 #: Most shapes the dissipation metric is evaluated at to time one gait (~20 us each for three links in
 #: numpy: ~20 s at the limit; 64 arcs of 16 points are 1024).
 MAX_METRIC_SHAPES = 1_000_000
-
-
-def _whole(value: object, what: str, low: int, high: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not low <= value <= high:
-        raise GaitError(f"{what} must be a whole number from {low:,} to {high:,}, got {value!r}")
-    return int(value)
 
 
 def _series_arcs(path: ShapePath) -> tuple[FourierArc, ...]:
@@ -144,8 +139,8 @@ def best_timed(
     from .._batch import _as_swimmer
 
     swimmer = _as_swimmer(swimmer)
-    arcs = _whole(arcs, "arcs", 1, _budget.MAX_PIECES)
-    samples = _whole(samples_per_arc, "samples_per_arc", 1, MAX_SAMPLES_PER_ARC)
+    arcs = whole("arcs", arcs, GaitError, 1, _budget.MAX_PIECES)
+    samples = whole("samples_per_arc", samples_per_arc, GaitError, 1, MAX_SAMPLES_PER_ARC)
     pieces = _series_arcs(path)
     if path.n_joints != swimmer.n_joints:
         raise GaitError(
