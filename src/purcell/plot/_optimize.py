@@ -66,7 +66,8 @@ def plot_optimum(optimum, curvature: CurvatureMap | None = None, axes=None):
             for sign in (1, -1):
                 axes[0].axhline(sign * np.degrees(bound), color="0.35", lw=0.9, ls=":")
             axes[0].plot([], [], color="0.35", lw=0.9, ls=":", label=f"bound ±{np.degrees(bound):.4g}°")
-            axes[0].legend(loc="best", fontsize="small")
+            # outside the panel: J sinusoids leave no free corner inside it
+            axes[0].legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", borderaxespad=0.0)
     _history(axes[-1], optimum)
     return axes
 
